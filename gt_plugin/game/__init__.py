@@ -1,0 +1,22 @@
+"""The pure game core: prediction, costs and the Nash / Stackelberg solvers.
+
+Imports numpy and numba only; no simulator, no I/O.
+"""
+
+from gt_plugin.game.params import PARAM_FIELDS, GameParams, VehicleState
+from gt_plugin.game.reference import reference_nash, reference_stackelberg
+from gt_plugin.game.solution import JointDecision
+from gt_plugin.game.solvers import nash_action, solve_nash, solve_stackelberg, stackelberg_action
+
+__all__ = [
+    "PARAM_FIELDS",
+    "GameParams",
+    "VehicleState",
+    "JointDecision",
+    "nash_action",
+    "stackelberg_action",
+    "solve_nash",
+    "solve_stackelberg",
+    "reference_nash",
+    "reference_stackelberg",
+]

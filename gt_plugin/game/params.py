@@ -1,0 +1,141 @@
+"""Game parameters and vehicle state: the one place where the controller's numbers live.
+
+Units are SI in the paper's QCar scale (metres, seconds, m/s, m/s^2). The SUMO plugin and the
+HIL bridge convert to and from this scale at their own boundary; nothing in here knows about them.
+
+The paper (Section II) publishes dt = 0.1 s and T = 15 steps only. Every other default below is
+our documented choice: it was picked with ``scripts/sweep_defaults.py`` so that the ideal stage
+reproduces the behaviour column of Table I (see ``docs/parameters.md`` for the sweep and what it
+found). Only ratios of the theta weights matter, so ``theta_speed`` is fixed at 1.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+__all__ = ["GameParams", "VehicleState", "PARAM_FIELDS"]
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    """One vehicle as the controller sees it.
+
+    Attributes
+    ----------
+    distance_m
+        Remaining distance along the vehicle's path to the conflict point [m]; negative once past it.
+    speed_mps
+        Longitudinal speed [m/s], >= 0.
+    """
+
+    distance_m: float
+    speed_mps: float
+
+
+@dataclass(frozen=True)
+class GameParams:
+    """Every parameter of the decision model (paper, Section II).
+
+    Attributes
+    ----------
+    dt_s
+        Prediction and decision period [s] (paper: 0.1).
+    horizon_steps
+        Prediction horizon T [steps] (paper: 15, i.e. 1.5 s).
+    theta_speed
+        Weight theta_1 of the speed-tracking term [-]. Fixed at 1: only ratios matter.
+    theta_effort
+        Weight theta_2 of the control-effort term [s^4/m^2].
+    theta_collision
+        Weight theta_3 of the collision term [-].
+    beta
+        Steepness of the tanh collision penalty [1/m].
+    d_safe_m
+        Safety distance where the penalty is half its maximum [m].
+    v_desired_mps
+        Desired speed of both players in the ego's model [m/s].
+    actions_mps2
+        Finite candidate acceleration set U, sorted ascending [m/s^2]. Its order is the tie-break
+        order: the first minimiser wins.
+    crossing_angle_rad
+        Angle between the two straight paths at the conflict point [rad]; pi/2 for a 4-way
+        intersection.
+    """
+
+    dt_s: float = 0.1
+    horizon_steps: int = 15
+    theta_speed: float = 1.0
+    # Chosen by the sweep (docs/parameters.md). The feasibility study's point
+    # (effort 1.0, collision 10, beta 10, d_safe 0.3 m, v_des 0.4 m/s, 5 actions) sits inside the
+    # small region where every Table I behaviour holds; the sweep re-checked it with our own code.
+    theta_effort: float = 1.0
+    theta_collision: float = 10.0
+    beta: float = 10.0
+    d_safe_m: float = 0.3
+    # 0.4 m/s: the paper's constant-speed obstacle speed and the 1B ego's average speed (0.400 m/s).
+    v_desired_mps: float = 0.4
+    # Five actions: the only set size for which the sweep found every Table I behaviour at once.
+    actions_mps2: tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)
+    crossing_angle_rad: float = math.pi / 2
+
+    def __post_init__(self) -> None:
+        # Normalise the action set to a tuple of floats so that equal sets hash equally.
+        object.__setattr__(self, "actions_mps2", tuple(float(a) for a in self.actions_mps2))
+        _check_positive(self, "dt_s", "theta_speed", "theta_effort", "theta_collision", "beta",
+                        "d_safe_m", "v_desired_mps")
+        if isinstance(self.horizon_steps, bool) or not isinstance(self.horizon_steps, int) \
+                or self.horizon_steps < 1:
+            raise ValueError(f"horizon_steps must be an integer >= 1, got {self.horizon_steps!r}")
+        acts = self.actions_mps2
+        if len(acts) == 0:
+            raise ValueError("actions_mps2 must hold at least one action")
+        if not all(math.isfinite(a) for a in acts):
+            raise ValueError(f"actions_mps2 must be finite, got {acts!r}")
+        if any(b <= a for a, b in zip(acts, acts[1:])):
+            raise ValueError(f"actions_mps2 must be strictly ascending, got {acts!r}")
+        if not (0.0 < self.crossing_angle_rad < math.pi):
+            raise ValueError(
+                f"crossing_angle_rad must be in (0, pi), got {self.crossing_angle_rad!r}")
+
+    def with_overrides(self, **overrides: Any) -> "GameParams":
+        """Return a copy with some fields replaced (validated like the constructor).
+
+        Raises
+        ------
+        KeyError
+            If a key is not a field of GameParams.
+        """
+        unknown = sorted(set(overrides) - set(PARAM_FIELDS))
+        if unknown:
+            raise KeyError(f"unknown GameParams field(s): {', '.join(unknown)}")
+        return replace(self, **overrides)
+
+    # Derived arrays for the compiled kernels. cached_property writes the instance __dict__
+    # directly, so it works on a frozen dataclass and can never go stale (fields are frozen).
+    @cached_property
+    def kernel_scalars(self) -> np.ndarray:
+        """Float64 vector the compiled kernels read: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos."""
+        return np.array([self.dt_s, self.theta_speed, self.theta_effort, self.theta_collision,
+                         self.beta, self.d_safe_m, self.v_desired_mps,
+                         math.cos(self.crossing_angle_rad)], dtype=np.float64)
+
+    @cached_property
+    def actions_array(self) -> np.ndarray:
+        """The action set as a float64 array [m/s^2]."""
+        return np.array(self.actions_mps2, dtype=np.float64)
+
+
+def _check_positive(params: GameParams, *names: str) -> None:
+    for name in names:
+        value = getattr(params, name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or value <= 0:
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+
+PARAM_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(GameParams))

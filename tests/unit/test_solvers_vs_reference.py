@@ -1,0 +1,82 @@
+"""The compiled solvers return the literal Algorithms' actions (hypothesis, thousands of states)."""
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gt_plugin.game import (GameParams, nash_action, reference_nash, reference_stackelberg,
+                            solve_nash, solve_stackelberg, stackelberg_action)
+from gt_plugin.game.model import player_cost, potential
+from tests.unit.strategies import params, states
+
+# numba's tanh may differ from libm's by an ulp, so a different index is accepted only where the
+# reference's own costs show an exact tie up to rounding.
+TIE = 1e-12
+
+
+def _tied(a: float, b: float) -> bool:
+    return abs(a - b) <= TIE * max(1.0, abs(a), abs(b))
+
+
+@settings(max_examples=2500)
+@given(states, states)
+def test_nash_matches_reference_default_game(ego, other):
+    _check_nash(ego, other, GameParams())
+
+
+@settings(max_examples=1000)
+@given(params(), states, states)
+def test_nash_matches_reference_random_games(p, ego, other):
+    _check_nash(ego, other, p)
+
+
+@settings(max_examples=2500)
+@given(states, states, st.booleans())
+def test_stackelberg_matches_reference_default_game(ego, other, leader):
+    _check_stackelberg(ego, other, GameParams(), leader)
+
+
+@settings(max_examples=1000)
+@given(params(), states, states, st.booleans())
+def test_stackelberg_matches_reference_random_games(p, ego, other, leader):
+    _check_stackelberg(ego, other, p, leader)
+
+
+def _check_nash(ego, other, p):
+    fast, ref = solve_nash(ego, other, p), reference_nash(ego, other, p)
+    assert nash_action(ego, other, p) == fast.ego_accel_mps2
+    assert _tied(fast.value, ref.value)
+    if (fast.ego_index, fast.other_index) != (ref.ego_index, ref.other_index):
+        assert _tied(potential(ego, fast.ego_accel_mps2, other, fast.other_accel_mps2, p), ref.value)
+
+
+def _check_stackelberg(ego, other, p, leader):
+    fast, ref = solve_stackelberg(ego, other, p, leader), reference_stackelberg(ego, other, p, leader)
+    assert stackelberg_action(ego, other, p, leader) == fast.ego_accel_mps2
+    assert _tied(fast.value, ref.value)
+    if (fast.ego_index, fast.other_index) != (ref.ego_index, ref.other_index):
+        l_state, f_state = (ego, other) if leader else (other, ego)
+        u_l, u_f = ((fast.ego_accel_mps2, fast.other_accel_mps2) if leader
+                    else (fast.other_accel_mps2, fast.ego_accel_mps2))
+        assert _tied(player_cost(l_state, u_l, f_state, u_f, p), ref.value)
+
+
+@settings(max_examples=300)
+@given(params(), states, states, st.booleans())
+def test_stackelberg_is_a_strong_equilibrium(p, ego, other, leader):
+    """The follower best-responds; no other leader action does better against its own best reply."""
+    sol = solve_stackelberg(ego, other, p, leader)
+    l_state, f_state = (ego, other) if leader else (other, ego)
+    u_l, u_f = ((sol.ego_accel_mps2, sol.other_accel_mps2) if leader
+                else (sol.other_accel_mps2, sol.ego_accel_mps2))
+    acts = p.actions_mps2
+
+    def br_cost(ul: float) -> float:
+        jf = [player_cost(f_state, w, l_state, ul, p) for w in acts]
+        best = min(jf)
+        return min(player_cost(l_state, ul, f_state, w, p)
+                   for w, c in zip(acts, jf) if c <= best + 1e-12 * max(1.0, abs(best)))
+
+    jf_sel = player_cost(f_state, u_f, l_state, u_l, p)
+    assert all(jf_sel <= player_cost(f_state, w, l_state, u_l, p) + 1e-9 for w in acts)
+    jl_sel = player_cost(l_state, u_l, f_state, u_f, p)
+    assert all(jl_sel <= br_cost(w) + 1e-9 for w in acts)
