@@ -1,7 +1,11 @@
 """Compiled (numba) kernels for the two games, exact and pruned.
 
-They compute every float in the same order as :mod:`gt_plugin.game.model`, so costs agree with
-the literal reference bit for bit on the same libm, and they break ties the same way.
+They compute every float in the same order as :mod:`gt_plugin.game.model` and break ties the same
+way. One deliberate difference: the collision penalty ``tanh(x) + 1`` is evaluated as the identical
+``2 / (1 + exp(-2x))``, which costs 6 ns instead of 15 ns and differs by an ulp or two; costs then
+agree with the reference to ~1e-15 relative, and an action differs only where the reference itself
+has a tie to that precision (the tests accept exactly that). Both forms are symmetric in the two
+players, so exact symmetric ties (the paper's 1A deadlock) stay exact.
 
 Pruning is exact. Every cost is ``own(u_i) [+ own(u_j)] + theta_collision * C`` with ``C >= 0``, and
 float addition of a non-negative number never decreases a sum, so ``own`` (and any partial sum of
@@ -62,8 +66,9 @@ def _collision_bounded(d1: np.ndarray, d2: np.ndarray, horizon: int, p: np.ndarr
     for k in range(horizon):
         x1 = d1[k]
         x2 = d2[k]
-        sq = x1 * x1 + x2 * x2 - 2.0 * c * x1 * x2
-        total += math.tanh(beta * (ds - math.sqrt(max(sq, 0.0)))) + 1.0
+        sq = x1 * x1 + x2 * x2 - 2.0 * c * (x1 * x2)  # symmetric in (x1, x2), as the reference
+        # tanh(x) + 1 == 2 / (1 + exp(-2x)): the same number to an ulp or two, 2.5x cheaper
+        total += 2.0 / (1.0 + math.exp(-2.0 * beta * (ds - math.sqrt(max(sq, 0.0)))))
         if base + th_c * total > bound:
             return math.inf
     return total

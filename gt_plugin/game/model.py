@@ -49,7 +49,7 @@ def predict(state: VehicleState, accel_mps2: float, params: GameParams) -> list[
 
 def separation_m(d1_m: float, d2_m: float, cos_angle: float) -> float:
     """Euclidean distance between two vehicles at distances d1, d2 on paths crossing at an angle."""
-    sq = d1_m * d1_m + d2_m * d2_m - 2.0 * cos_angle * d1_m * d2_m
+    sq = d1_m * d1_m + d2_m * d2_m - 2.0 * cos_angle * (d1_m * d2_m)  # symmetric in (d1, d2)
     return math.sqrt(max(sq, 0.0))
 
 

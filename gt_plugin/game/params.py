@@ -70,13 +70,13 @@ class GameParams:
     dt_s: float = 0.1
     horizon_steps: int = 15
     theta_speed: float = 1.0
-    # Chosen by the sweep (docs/parameters.md). The feasibility study's point
-    # (effort 1.0, collision 10, beta 10, d_safe 0.3 m, v_des 0.4 m/s, 5 actions) sits inside the
-    # small region where every Table I behaviour holds; the sweep re-checked it with our own code.
-    theta_effort: float = 1.0
-    theta_collision: float = 10.0
+    # Chosen by scripts/sweep_defaults.py (docs/parameters.md): of the 130 of 1,152 grid points that
+    # keep every reproducible Table I behaviour, this one has the most grid neighbours (8 of 11)
+    # that keep them too, i.e. it sits deepest inside the region rather than on its edge.
+    theta_effort: float = 0.5
+    theta_collision: float = 5.0
     beta: float = 10.0
-    d_safe_m: float = 0.3
+    d_safe_m: float = 0.4
     # 0.4 m/s: the paper's constant-speed obstacle speed and the 1B ego's average speed (0.400 m/s).
     v_desired_mps: float = 0.4
     # Five actions: the only set size for which the sweep found every Table I behaviour at once.

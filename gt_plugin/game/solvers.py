@@ -67,4 +67,14 @@ def nash_action(ego: VehicleState, other: VehicleState, params: GameParams) -> f
 def stackelberg_action(ego: VehicleState, other: VehicleState, params: GameParams,
                        ego_is_leader: bool) -> float:
     """The ego's strong-Stackelberg acceleration [m/s^2] in its given role."""
-    return solve_stackelberg(ego, other, params, ego_is_leader).ego_accel_mps2
+    # The kernel directly, without building a JointDecision: this is the per-step hot call.
+    if ego_is_leader:
+        il, _, _ = stackelberg_kernel(float(ego.distance_m), float(ego.speed_mps),
+                                      float(other.distance_m), float(other.speed_mps),
+                                      params.kernel_scalars, params.actions_array,
+                                      params.horizon_steps)
+        return params.actions_mps2[il]
+    _, jf, _ = stackelberg_kernel(float(other.distance_m), float(other.speed_mps),
+                                  float(ego.distance_m), float(ego.speed_mps),
+                                  params.kernel_scalars, params.actions_array, params.horizon_steps)
+    return params.actions_mps2[jf]

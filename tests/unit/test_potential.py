@@ -65,7 +65,8 @@ def test_in_symmetric_states_the_ego_always_takes_the_yielding_side():
         for v10 in range(0, 9):
             s = VehicleState(d10 / 10, v10 / 10)
             sol = solve_nash(s, s, p)
-            assert sol == reference_nash(s, s, p)
+            ref = reference_nash(s, s, p)
+            assert (sol.ego_index, sol.other_index) == (ref.ego_index, ref.other_index)
             if sol.ego_index != sol.other_index:
                 asymmetric += 1
                 assert sol.ego_accel_mps2 < sol.other_accel_mps2

@@ -1,0 +1,58 @@
+"""Plane geometry of two straight paths through a conflict point, and rectangle footprints.
+
+Pure (math only). Vehicle i is at ``d_i * e_i`` where ``e_i`` points from the conflict point back
+along its approach; it travels along ``-e_i``. The ego's ``e`` is +x; the other's is at the crossing
+angle from it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap"]
+
+
+@dataclass(frozen=True)
+class Body:
+    """A vehicle's rectangular footprint [m]."""
+
+    length_m: float
+    width_m: float
+
+
+# QCar 2: about 0.4 m x 0.2 m (docs/model.md; Quanser publishes no exact body size). A centre
+# distance below ~0.2-0.45 m overlaps, depending on the crossing geometry.
+QCAR2_BODY = Body(length_m=0.4, width_m=0.2)
+
+
+def pose(distance_m: float, approach_angle_rad: float) -> tuple[float, float, float]:
+    """Centre (x, y) [m] and heading [rad] of a vehicle ``distance_m`` before the conflict point.
+
+    ``approach_angle_rad`` is the direction of ``e`` (from the conflict point back to the vehicle);
+    the heading is opposite to it.
+    """
+    ex, ey = math.cos(approach_angle_rad), math.sin(approach_angle_rad)
+    return distance_m * ex, distance_m * ey, approach_angle_rad + math.pi
+
+
+def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float, float]]:
+    c, s = math.cos(heading), math.sin(heading)
+    hl, hw = body.length_m / 2, body.width_m / 2
+    return [(x + c * a - s * b, y + s * a + c * b)
+            for a, b in ((hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw))]
+
+
+def footprints_overlap(pose_1: tuple[float, float, float], body_1: Body,
+                       pose_2: tuple[float, float, float], body_2: Body) -> bool:
+    """Whether two rectangles overlap (separating-axis test; touching counts as overlap)."""
+    r1 = _corners(*pose_1, body_1)
+    r2 = _corners(*pose_2, body_2)
+    for heading in (pose_1[2], pose_2[2]):
+        for ax, ay in ((math.cos(heading), math.sin(heading)),
+                       (-math.sin(heading), math.cos(heading))):
+            p1 = [ax * x + ay * y for x, y in r1]
+            p2 = [ax * x + ay * y for x, y in r2]
+            if max(p1) < min(p2) or max(p2) < min(p1):
+                return False
+    return True

@@ -1,0 +1,211 @@
+"""Test cases as data: the TOML format of ``scenarios/*.toml`` and its loader.
+
+Pure (standard library + the game core). The format is documented in ``scenarios/README.md``.
+Every error names the file, the case and the key.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from gt_plugin.controllers import (CONTROLLER_NAMES, ROLE_NAMES, ConstantSpeed, Controller,
+                                   FastThenBrake, NashController, StackelbergController)
+from gt_plugin.game import PARAM_FIELDS, GameParams, VehicleState
+
+__all__ = ["OUTCOMES", "ScenarioError", "VehicleSpec", "CaseSpec", "load_cases", "build_controller"]
+
+OUTCOMES = ("deadlock", "ego_first", "obstacle_first", "collision", "simultaneous")
+
+_VEHICLE_KEYS = {"controller", "role", "distance_m", "speed_mps", "brake_distance_m",
+                 "decel_mps2", "final_speed_mps", "params"}
+_CASE_KEYS = {"id", "description", "ego", "obstacle", "duration_s", "expected_outcome", "note"}
+_TOP_KEYS = {"defaults", "params", "case"}
+
+
+class ScenarioError(ValueError):
+    """A scenario file that cannot be used; the message names file, case and key."""
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    """One vehicle of a case: its controller and initial state (QCar scale)."""
+
+    controller: str
+    distance_m: float
+    speed_mps: float
+    role: str | None = None
+    brake_distance_m: float | None = None
+    decel_mps2: float | None = None
+    final_speed_mps: float = 0.0
+    params: tuple[tuple[str, Any], ...] = ()
+
+    @property
+    def initial_state(self) -> VehicleState:
+        return VehicleState(self.distance_m, self.speed_mps)
+
+
+@dataclass(frozen=True)
+class CaseSpec:
+    """One test case (one row of the paper's tables)."""
+
+    id: str
+    description: str
+    ego: VehicleSpec
+    obstacle: VehicleSpec
+    duration_s: float
+    expected_outcome: str
+    note: str = ""
+    params: GameParams = field(default_factory=GameParams)
+
+
+def build_controller(spec: VehicleSpec, params: GameParams) -> Controller:
+    """The controller a vehicle spec describes, with its parameter overrides applied."""
+    p = params.with_overrides(**dict(spec.params)) if spec.params else params
+    if spec.controller == "nash":
+        return NashController(p)
+    if spec.controller == "stackelberg":
+        return StackelbergController(p, is_leader=spec.role == "leader")
+    if spec.controller == "constant_speed":
+        return ConstantSpeed()
+    assert spec.brake_distance_m is not None and spec.decel_mps2 is not None
+    return FastThenBrake(spec.brake_distance_m, spec.decel_mps2, spec.final_speed_mps, p.dt_s)
+
+
+def load_cases(path: str | Path, params: GameParams | None = None) -> list[CaseSpec]:
+    """Read every case of a scenario file.
+
+    Parameters
+    ----------
+    path
+        The TOML file.
+    params
+        Base game parameters (default: ``GameParams()``); the file's ``[params]`` table and each
+        vehicle's ``params`` override them.
+
+    Raises
+    ------
+    ScenarioError
+        On a missing or malformed file, an unknown key or a bad value.
+    """
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioError(f"{path}: no such scenario file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    where = str(path)
+    _no_unknown(raw, _TOP_KEYS, where)
+    base = params or GameParams()
+    file_params = raw.get("params", {})
+    try:
+        base = base.with_overrides(**_param_table(file_params, f"{where}: [params]"))
+    except (KeyError, ValueError, TypeError) as exc:
+        raise ScenarioError(f"{where}: [params]: {_msg(exc)}") from None
+    defaults = raw.get("defaults", {})
+    _no_unknown(defaults, {"duration_s"}, f"{where}: [defaults]")
+    cases = raw.get("case")
+    if not isinstance(cases, list) or not cases:
+        raise ScenarioError(f"{where}: no [[case]] tables")
+    out: list[CaseSpec] = []
+    seen: set[str] = set()
+    for k, c in enumerate(cases):
+        cid = c.get("id") if isinstance(c, dict) else None
+        label = f"{where}: case {cid!r}" if isinstance(cid, str) else f"{where}: case #{k + 1}"
+        if not isinstance(cid, str) or not cid:
+            raise ScenarioError(f"{label}: key 'id': a non-empty string is required")
+        if cid in seen:
+            raise ScenarioError(f"{label}: key 'id': duplicate case id")
+        seen.add(cid)
+        out.append(_case(c, defaults, base, label))
+    return out
+
+
+def _case(c: dict[str, Any], defaults: dict[str, Any], base: GameParams, label: str) -> CaseSpec:
+    _no_unknown(c, _CASE_KEYS, label)
+    outcome = c.get("expected_outcome")
+    if outcome not in OUTCOMES:
+        raise ScenarioError(f"{label}: key 'expected_outcome': {outcome!r} is not one of "
+                            f"{', '.join(OUTCOMES)}")
+    duration = _number(c.get("duration_s", defaults.get("duration_s")), f"{label}: key 'duration_s'",
+                       positive=True)
+    vehicles = []
+    for who in ("ego", "obstacle"):
+        v = c.get(who)
+        if not isinstance(v, dict):
+            raise ScenarioError(f"{label}: key '{who}': a table is required")
+        vehicles.append(_vehicle(v, base, f"{label}: {who}"))
+    return CaseSpec(id=c["id"], description=str(c.get("description", "")), ego=vehicles[0],
+                    obstacle=vehicles[1], duration_s=duration, expected_outcome=outcome,
+                    note=str(c.get("note", "")), params=base)
+
+
+def _vehicle(v: dict[str, Any], base: GameParams, label: str) -> VehicleSpec:
+    _no_unknown(v, _VEHICLE_KEYS, label)
+    ctrl = v.get("controller")
+    if ctrl not in CONTROLLER_NAMES:
+        raise ScenarioError(f"{label}: key 'controller': {ctrl!r} is not one of "
+                            f"{', '.join(CONTROLLER_NAMES)}")
+    role = v.get("role")
+    if ctrl == "stackelberg" and role not in ROLE_NAMES:
+        raise ScenarioError(f"{label}: key 'role': {role!r} is not one of {', '.join(ROLE_NAMES)}")
+    if ctrl != "stackelberg" and role is not None:
+        raise ScenarioError(f"{label}: key 'role': only a stackelberg vehicle has a role")
+    dist = _number(v.get("distance_m"), f"{label}: key 'distance_m'")
+    speed = _number(v.get("speed_mps", 0.0), f"{label}: key 'speed_mps'", nonneg=True)
+    brake = decel = None
+    final = 0.0
+    if ctrl == "fast_then_brake":
+        brake = _number(v.get("brake_distance_m"), f"{label}: key 'brake_distance_m'")
+        decel = _number(v.get("decel_mps2"), f"{label}: key 'decel_mps2'", positive=True)
+        final = _number(v.get("final_speed_mps", 0.0), f"{label}: key 'final_speed_mps'",
+                        nonneg=True)
+    else:
+        for key in ("brake_distance_m", "decel_mps2", "final_speed_mps"):
+            if key in v:
+                raise ScenarioError(f"{label}: key '{key}': only a fast_then_brake vehicle has it")
+    overrides = _param_table(v.get("params", {}), f"{label}: key 'params'")
+    try:
+        base.with_overrides(**overrides)
+    except (KeyError, ValueError, TypeError) as exc:
+        raise ScenarioError(f"{label}: key 'params': {_msg(exc)}") from None
+    return VehicleSpec(controller=ctrl, distance_m=dist, speed_mps=speed, role=role,
+                       brake_distance_m=brake, decel_mps2=decel, final_speed_mps=final,
+                       params=tuple(sorted(overrides.items())))
+
+
+def _param_table(table: Any, label: str) -> dict[str, Any]:
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{label}: a table is required")
+    unknown = sorted(set(table) - set(PARAM_FIELDS))
+    if unknown:
+        raise ScenarioError(f"{label}: unknown parameter(s) {', '.join(unknown)}")
+    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in table.items()}
+
+
+def _number(value: Any, label: str, positive: bool = False, nonneg: bool = False) -> float:
+    if value is None:
+        raise ScenarioError(f"{label}: required")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScenarioError(f"{label}: {value!r} is not a finite number")
+    if positive and value <= 0:
+        raise ScenarioError(f"{label}: {value!r} must be > 0")
+    if nonneg and value < 0:
+        raise ScenarioError(f"{label}: {value!r} must be >= 0")
+    return float(value)
+
+
+def _no_unknown(table: dict[str, Any], allowed: set[str], label: str) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise ScenarioError(f"{label}: unknown key(s) {', '.join(repr(k) for k in unknown)}")
+
+
+def _msg(exc: Exception) -> str:
+    return str(exc.args[0]) if exc.args else str(exc)
