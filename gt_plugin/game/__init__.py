@@ -6,7 +6,8 @@ Imports numpy and numba only; no simulator, no I/O.
 from gt_plugin.game.params import PARAM_FIELDS, GameParams, VehicleState
 from gt_plugin.game.reference import reference_nash, reference_stackelberg
 from gt_plugin.game.solution import JointDecision
-from gt_plugin.game.solvers import nash_action, solve_nash, solve_stackelberg, stackelberg_action
+from gt_plugin.game.solvers import (free_action, nash_action, solve_nash, solve_stackelberg,
+                                    stackelberg_action, warm_up)
 
 __all__ = [
     "PARAM_FIELDS",
@@ -14,6 +15,8 @@ __all__ = [
     "VehicleState",
     "JointDecision",
     "nash_action",
+    "free_action",
+    "warm_up",
     "stackelberg_action",
     "solve_nash",
     "solve_stackelberg",

@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["nash_kernel", "stackelberg_kernel"]
+__all__ = ["nash_kernel", "stackelberg_kernel", "free_kernel"]
 
 _DT, _TH_S, _TH_E, _TH_C, _BETA, _DSAFE, _VDES, _COS = range(8)
 
@@ -152,3 +152,17 @@ def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.nda
             best_f = br
     return best_l, best_f, best_jl
 
+
+
+@njit(cache=True, nogil=True)
+def free_kernel(d0: float, v0: float, p: np.ndarray, acts: np.ndarray, horizon: int) -> int:
+    """Index of the first action minimising the own cost alone (no other player)."""
+    n = acts.shape[0]
+    tr = np.empty((n, horizon))
+    own = np.empty(n)
+    _predict_all(d0, v0, acts, horizon, p, tr, own)
+    best = 0
+    for a in range(1, n):
+        if own[a] < own[best]:
+            best = a
+    return best

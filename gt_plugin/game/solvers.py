@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from gt_plugin.game.kernels import nash_kernel, stackelberg_kernel
+from gt_plugin.game.kernels import free_kernel, nash_kernel, stackelberg_kernel
 from gt_plugin.game.params import GameParams, VehicleState
 from gt_plugin.game.solution import JointDecision
 
-__all__ = ["solve_nash", "solve_stackelberg", "nash_action", "stackelberg_action"]
+__all__ = ["solve_nash", "solve_stackelberg", "nash_action", "stackelberg_action", "free_action", "warm_up"]
 
 
 def solve_nash(ego: VehicleState, other: VehicleState, params: GameParams) -> JointDecision:
@@ -78,3 +78,25 @@ def stackelberg_action(ego: VehicleState, other: VehicleState, params: GameParam
                                   float(ego.distance_m), float(ego.speed_mps),
                                   params.kernel_scalars, params.actions_array, params.horizon_steps)
     return params.actions_mps2[jf]
+
+
+def free_action(ego: VehicleState, params: GameParams) -> float:
+    """The acceleration [m/s^2] minimising the ego's own cost when nobody conflicts with it.
+
+    Speed tracking and effort only: what either game reduces to without a second player.
+    """
+    i = free_kernel(float(ego.distance_m), float(ego.speed_mps), params.kernel_scalars,
+                    params.actions_array, params.horizon_steps)
+    return params.actions_mps2[i]
+
+
+def warm_up(params: GameParams) -> None:
+    """Load (or compile, the first time ever) every kernel, so no decision pays for it.
+
+    Call it once before a timed loop. The compiled code is cached on disk by numba; after the
+    first run this costs well under a second (see docs/performance.md).
+    """
+    s = VehicleState(1.0, 0.0)
+    nash_action(s, s, params)
+    stackelberg_action(s, s, params, True)
+    free_action(s, params)

@@ -41,3 +41,13 @@ def test_costs_match_equations_by_hand():
     assert collision_cost(far, far, p) == pytest.approx(2 * (math.tanh(10 * (0.3 - 50 ** 0.5)) + 1))
     at_centre = [(0.0, 0.0), (0.0, 0.0)]
     assert collision_cost(at_centre, at_centre, p) == pytest.approx(2 * (math.tanh(3.0) + 1))
+
+
+def test_free_action_minimises_own_cost_only():
+    from gt_plugin.game import free_action
+    from gt_plugin.game.model import own_cost
+
+    p = GameParams()
+    for s in (VehicleState(1.0, 0.0), VehicleState(0.5, 0.4), VehicleState(2.0, 0.8)):
+        costs = [own_cost(predict(s, u, p), u, p) for u in p.actions_mps2]
+        assert free_action(s, p) == p.actions_mps2[costs.index(min(costs))]

@@ -1,0 +1,1 @@
+"""The SUMO stage: the only package that talks to libsumo (and reads SUMO's files)."""

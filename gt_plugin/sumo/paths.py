@@ -1,0 +1,188 @@
+"""Vehicle paths through a network as polylines, and where two paths cross.
+
+Pure: lane shapes and links come in through the small :class:`LaneSource` protocol, so the
+geometry is tested without SUMO. Arc lengths are in lane-position units (SUMO's ``getLanePosition``)
+so that a vehicle's place on its path is ``offset[lane] + lanePosition``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol, Sequence
+
+__all__ = ["LaneSource", "Path", "Conflict", "build_path", "find_conflict", "PathError"]
+
+Point = tuple[float, float]
+
+
+class PathError(Exception):
+    """A route whose lanes cannot be followed (no connection between consecutive edges)."""
+
+
+class LaneSource(Protocol):
+    """What path building needs to know about lanes."""
+
+    def lane_shape(self, lane_id: str) -> Sequence[Point]: ...
+    def lane_length(self, lane_id: str) -> float: ...
+    def lane_edge(self, lane_id: str) -> str: ...
+    def lane_links(self, lane_id: str) -> Sequence[tuple[str, str]]:
+        """(to_lane, via_internal_lane or '') for each link leaving the lane."""
+        ...
+
+
+@dataclass(frozen=True)
+class Path:
+    """A vehicle's path: its lanes in order, their start offsets and the polyline.
+
+    Attributes
+    ----------
+    lanes
+        Lane ids along the path, internal lanes included.
+    offsets
+        Start arc length of each lane [m, lane-position units], keyed by lane id.
+    points, s
+        Polyline vertices and their arc lengths; ``lane_of_segment[k]`` is the lane of segment k.
+    """
+
+    lanes: tuple[str, ...]
+    offsets: tuple[tuple[str, float], ...]
+    points: tuple[Point, ...]
+    s: tuple[float, ...]
+    lane_of_segment: tuple[str, ...]
+
+    def offset_of(self, lane_id: str) -> float | None:
+        for lane, off in self.offsets:
+            if lane == lane_id:
+                return off
+        return None
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """Where two paths cross: arc lengths on each, and the angle between travel directions."""
+
+    s_a: float
+    s_b: float
+    angle_rad: float
+    point: Point
+
+
+def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> Path:
+    """Follow a route from ``start_lane`` through the links to each next edge.
+
+    ``route_edges`` are the edges still ahead, starting with the edge of ``start_lane``.
+
+    Raises
+    ------
+    PathError
+        If no link leads from the current lane to the next edge.
+    """
+    lanes = [start_lane]
+    lane = start_lane
+    for nxt in route_edges[1:]:
+        found = None
+        for to_lane, via in src.lane_links(lane):
+            if src.lane_edge(to_lane) == nxt:
+                found = (to_lane, via)
+                break
+        if found is None:
+            raise PathError(f"no connection from lane {lane!r} to edge {nxt!r}")
+        to_lane, via = found
+        while via:  # internal lanes may chain (e.g. a left turn split in two)
+            lanes.append(via)
+            nxt_via = ""
+            for t, v in src.lane_links(via):
+                if t == to_lane:
+                    nxt_via = v
+                    break
+            via = nxt_via
+        lanes.append(to_lane)
+        lane = to_lane
+    points: list[Point] = []
+    s: list[float] = []
+    seg_lane: list[str] = []
+    offsets: list[tuple[str, float]] = []
+    off = 0.0
+    for ln in lanes:
+        shape = list(src.lane_shape(ln))
+        length = src.lane_length(ln)
+        geo = sum(math.dist(a, b) for a, b in zip(shape, shape[1:]))
+        k = length / geo if geo > 0 else 1.0
+        offsets.append((ln, off))
+        acc = off
+        if not points:
+            points.append(shape[0])
+            s.append(acc)
+        for a, b in zip(shape, shape[1:]):
+            acc += math.dist(a, b) * k
+            points.append(b)
+            s.append(acc)
+            seg_lane.append(ln)
+        off += length
+    return Path(tuple(lanes), tuple(offsets), tuple(points), tuple(s), tuple(seg_lane))
+
+
+def _segment_hit(p: Point, p2: Point, q: Point, q2: Point) -> tuple[float, float] | None:
+    rx, ry = p2[0] - p[0], p2[1] - p[1]
+    sx, sy = q2[0] - q[0], q2[1] - q[1]
+    den = rx * sy - ry * sx
+    if abs(den) < 1e-12:
+        return None  # parallel or collinear: following or side by side, not a crossing
+    qpx, qpy = q[0] - p[0], q[1] - p[1]
+    t = (qpx * sy - qpy * sx) / den
+    u = (qpx * ry - qpy * rx) / den
+    eps = 1e-9
+    if -eps <= t <= 1 + eps and -eps <= u <= 1 + eps:
+        return t, u
+    return None
+
+
+def find_conflict(a: Path, b: Path) -> Conflict | None:
+    """The first point along ``a`` where it crosses or merges into ``b`` inside a junction.
+
+    Only internal-lane segments are compared (conflicts are at junctions). Paths that share a lane
+    are following or diverging there, and their shared start point is not a conflict.
+    """
+    shared = set(a.lanes) & set(b.lanes)
+    best: Conflict | None = None
+    for i, la in enumerate(a.lane_of_segment):
+        if not la.startswith(":") or la in shared:
+            continue
+        for j, lb in enumerate(b.lane_of_segment):
+            if not lb.startswith(":") or lb in shared:
+                continue
+            hit = _segment_hit(a.points[i], a.points[i + 1], b.points[j], b.points[j + 1])
+            if hit is None:
+                continue
+            t, u = hit
+            pa = _lerp(a.points[i], a.points[i + 1], t)
+            if _diverge(a, b, la, lb, pa):
+                continue
+            sa = a.s[i] + t * (a.s[i + 1] - a.s[i])
+            if best is not None and sa >= best.s_a:
+                continue
+            sb = b.s[j] + u * (b.s[j + 1] - b.s[j])
+            da = _unit(a.points[i], a.points[i + 1])
+            db = _unit(b.points[j], b.points[j + 1])
+            cos = max(-1.0, min(1.0, da[0] * db[0] + da[1] * db[1]))
+            best = Conflict(sa, sb, math.acos(cos), pa)
+    return best
+
+
+def _diverge(a: Path, b: Path, la: str, lb: str, point: Point) -> bool:
+    """Two internal lanes that leave the same lane touch at their common start: not a conflict."""
+    ia, ib = a.lanes.index(la), b.lanes.index(lb)
+    if ia == 0 or ib == 0 or a.lanes[ia - 1] != b.lanes[ib - 1]:
+        return False
+    start = a.points[a.s.index(a.offset_of(la))] if a.offset_of(la) in a.s else None
+    return start is not None and math.dist(start, point) < 1e-6
+
+
+def _lerp(p: Point, q: Point, t: float) -> Point:
+    return (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
+
+
+def _unit(p: Point, q: Point) -> Point:
+    d = math.dist(p, q)
+    return ((q[0] - p[0]) / d, (q[1] - p[1]) / d) if d > 0 else (1.0, 0.0)

@@ -1,0 +1,182 @@
+"""The port to libsumo: start, observe, actuate, step, close. Nothing else imports libsumo.
+
+libsumo holds one simulation per process (use processes, never threads, to run several).
+SUMO prints the reason for a failed start only on stderr, so the session logs to a file and puts
+the log's error lines into the exception it raises.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+__all__ = ["SumoStartError", "VehicleObservation", "SumoWorld", "sumo_binary_env"]
+
+
+class SumoStartError(Exception):
+    """SUMO refused the configuration; the message carries SUMO's own reason."""
+
+
+@dataclass(frozen=True)
+class VehicleObservation:
+    """One vehicle after a step, in SUMO units (m, m/s, degrees: 0 = north, clockwise)."""
+
+    vehicle_id: str
+    lane_id: str
+    lane_pos_m: float
+    speed_mps: float
+    accel_mps2: float
+    front_x_m: float
+    front_y_m: float
+    angle_deg: float
+    length_m: float
+    width_m: float
+
+    def centre_pose(self) -> tuple[float, float, float]:
+        """Centre (x, y) and heading [rad, math convention] of the footprint."""
+        a = math.radians(self.angle_deg)
+        hx, hy = math.sin(a), math.cos(a)
+        half = self.length_m / 2
+        return self.front_x_m - half * hx, self.front_y_m - half * hy, math.atan2(hy, hx)
+
+
+def sumo_binary_env() -> None:
+    """Point SUMO_HOME at the eclipse-sumo wheel if unset (call where the process starts)."""
+    if "SUMO_HOME" not in os.environ:
+        try:
+            import sumo  # the eclipse-sumo wheel
+        except ImportError:
+            return
+        os.environ["SUMO_HOME"] = sumo.SUMO_HOME
+
+
+class SumoWorld:
+    """A running libsumo simulation (one per process)."""
+
+    def __init__(self, config: Path, extra_args: Sequence[str] = ()) -> None:
+        import libsumo  # imported here: the pure parts of the plugin never need it
+
+        self._ls = libsumo
+        fd, log = tempfile.mkstemp(prefix="gt_sumo_", suffix=".log")
+        os.close(fd)
+        self._log = Path(log)
+        cmd = ["sumo", "-c", str(config), "--no-step-log", "true", "--duration-log.disable", "true",
+               "--error-log", str(self._log), *extra_args]
+        try:
+            libsumo.start(cmd)
+        except (libsumo.TraCIException, libsumo.FatalTraCIError) as exc:
+            reason = self._log_errors() or str(exc)
+            self._log.unlink(missing_ok=True)
+            raise SumoStartError(reason) from None
+        self._types: dict[str, tuple[float, float, float, float]] = {}
+        self._lane_cache: dict[str, tuple] = {}
+
+    def _log_errors(self) -> str:
+        try:
+            lines = self._log.read_text(errors="replace").splitlines()
+        except OSError:
+            return ""
+        errs = [ln.strip() for ln in lines if ln.strip().startswith("Error")]
+        return " | ".join(errs or [ln.strip() for ln in lines if ln.strip()][-2:])
+
+    # --- time -------------------------------------------------------------------------------
+    def step(self) -> None:
+        self._ls.simulationStep()
+
+    def time_s(self) -> float:
+        return self._ls.simulation.getTime()
+
+    def step_length_s(self) -> float:
+        return self._ls.simulation.getDeltaT()
+
+    def end_time_s(self) -> float:
+        return self._ls.simulation.getEndTime()
+
+    def min_expected(self) -> int:
+        return self._ls.simulation.getMinExpectedNumber()
+
+    def close(self) -> None:
+        try:
+            self._ls.close()
+        finally:
+            self._log.unlink(missing_ok=True)
+
+    # --- vehicles -----------------------------------------------------------------------------
+    def vehicle_ids(self) -> tuple[str, ...]:
+        return self._ls.vehicle.getIDList()
+
+    def departed_ids(self) -> tuple[str, ...]:
+        return self._ls.simulation.getDepartedIDList()
+
+    def arrived_ids(self) -> tuple[str, ...]:
+        return self._ls.simulation.getArrivedIDList()
+
+    def parameter(self, vehicle_id: str, key: str) -> str:
+        """A generic parameter of the vehicle, else of its vType; '' if neither has it."""
+        v = self._ls.vehicle.getParameter(vehicle_id, key)
+        if v:
+            return v
+        return self._ls.vehicletype.getParameter(self._ls.vehicle.getTypeID(vehicle_id), key)
+
+    def route_ahead(self, vehicle_id: str) -> tuple[str, ...]:
+        route = self._ls.vehicle.getRoute(vehicle_id)
+        return tuple(route[self._ls.vehicle.getRouteIndex(vehicle_id):])
+
+    def limits(self, vehicle_id: str) -> tuple[float, float]:
+        """(max acceleration, max deceleration) of the vehicle's type [m/s^2]."""
+        t = self._type(vehicle_id)
+        return t[2], t[3]
+
+    def _type(self, vehicle_id: str) -> tuple[float, float, float, float]:
+        tid = self._ls.vehicle.getTypeID(vehicle_id)
+        t = self._types.get(tid)
+        if t is None:
+            vt = self._ls.vehicletype
+            t = (vt.getLength(tid), vt.getWidth(tid), vt.getAccel(tid), vt.getDecel(tid))
+            self._types[tid] = t
+        return t
+
+    def observe(self, vehicle_id: str) -> VehicleObservation:
+        v = self._ls.vehicle
+        length, width, _, _ = self._type(vehicle_id)
+        x, y = v.getPosition(vehicle_id)
+        return VehicleObservation(vehicle_id, v.getLaneID(vehicle_id), v.getLanePosition(vehicle_id),
+                                  v.getSpeed(vehicle_id), v.getAcceleration(vehicle_id), x, y,
+                                  v.getAngle(vehicle_id), length, width)
+
+    def take_control(self, vehicle_id: str) -> None:
+        """Speed mode 0: SUMO applies the commanded speed exactly, ignoring right of way."""
+        self._ls.vehicle.setSpeedMode(vehicle_id, 0)
+
+    def set_speed(self, vehicle_id: str, speed_mps: float) -> None:
+        self._ls.vehicle.setSpeed(vehicle_id, speed_mps)
+
+    def collisions(self) -> list[tuple[str, str, str]]:
+        """(collider, victim, type) of the collisions SUMO detected in the last step."""
+        return [(c.collider, c.victim, c.type) for c in self._ls.simulation.getCollisions()]
+
+    # --- lanes (the paths.LaneSource protocol) ----------------------------------------------------
+    def lane_shape(self, lane_id: str) -> Sequence[tuple[float, float]]:
+        return self._lane(lane_id)[0]
+
+    def lane_length(self, lane_id: str) -> float:
+        return self._lane(lane_id)[1]
+
+    def lane_edge(self, lane_id: str) -> str:
+        return self._lane(lane_id)[2]
+
+    def lane_links(self, lane_id: str) -> Sequence[tuple[str, str]]:
+        return self._lane(lane_id)[3]
+
+    def _lane(self, lane_id: str) -> tuple:
+        c = self._lane_cache.get(lane_id)
+        if c is None:
+            ln = self._ls.lane
+            c = (tuple(ln.getShape(lane_id)), ln.getLength(lane_id), ln.getEdgeID(lane_id),
+                 tuple((link[0], link[4]) for link in ln.getLinks(lane_id)))
+            self._lane_cache[lane_id] = c
+        return c
