@@ -46,6 +46,10 @@ def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float
 def footprints_overlap(pose_1: tuple[float, float, float], body_1: Body,
                        pose_2: tuple[float, float, float], body_2: Body) -> bool:
     """Whether two rectangles overlap (separating-axis test; touching counts as overlap)."""
+    reach = (math.hypot(body_1.length_m, body_1.width_m)
+             + math.hypot(body_2.length_m, body_2.width_m)) / 2
+    if math.hypot(pose_1[0] - pose_2[0], pose_1[1] - pose_2[1]) > reach:
+        return False  # beyond the circumscribed circles: the common case, decided cheaply
     r1 = _corners(*pose_1, body_1)
     r2 = _corners(*pose_2, body_2)
     for heading in (pose_1[2], pose_2[2]):

@@ -65,7 +65,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _run(args, extra)
     except UserError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        one_line = " ".join(str(exc).split())  # SUMO's messages may span lines
+        print(f"error: {one_line}", file=sys.stderr)
         return 2
 
 

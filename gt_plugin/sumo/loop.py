@@ -103,6 +103,7 @@ class _Record:
     decision_us: list[float] = field(default_factory=list)
     collision: bool = False
     partner: str | None = None
+    conflict_s: float = math.inf  # where its path meets the partner's [m along its path]
     crossed: dict[str, float] = field(default_factory=dict)
 
 
@@ -163,7 +164,7 @@ def run_loop(world: SumoWorld, options: LoopOptions,
             break
         if not present and world.min_expected() == 0:
             break
-        obs = {vid: world.observe(vid) for vid in present}
+        obs = world.observe_all(present)
         for vid, o in obs.items():
             p = paths.get(vid)
             if p is None or p.offset_of(o.lane_id) is None:
@@ -173,9 +174,10 @@ def run_loop(world: SumoWorld, options: LoopOptions,
                 if v in records:
                     records[v].collision = True
         bg_dist: dict[str, float] = {}
+        poses = {vid: (o.centre_pose(), Body(o.length_m, o.width_m)) for vid, o in obs.items()}
         for gid, rec in records.items():
-            _control(world, gid, rec, obs, paths, conflicts, scale, dt, t, clock_ns, on_trace,
-                     bg_dist, records.keys())
+            _control(world, gid, rec, obs, poses, paths, conflicts, scale, dt, t, clock_ns,
+                     on_trace, bg_dist, records.keys())
         if on_trace:
             for vid, o in obs.items():
                 if vid not in records:
@@ -201,7 +203,7 @@ def _register(world: SumoWorld, vid: str, base: GameParams, dt: float,
 
 
 def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObservation],
-             paths: dict[str, Path], conflicts: dict[tuple[int, int], Conflict | None],
+             poses: dict[str, tuple[tuple[float, float, float], Body]], paths: dict[str, Path], conflicts: dict[tuple[int, int], Conflict | None],
              scale: float, dt: float, t: float, clock_ns: Callable[[], int],
              on_trace: Callable[[TraceRecord], None] | None, bg_dist: dict[str, float],
              game_ids: Collection[str]) -> None:
@@ -212,13 +214,14 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
     accel = math.inf
     nearest = math.inf
     elapsed_ns = 0
-    cx, cy, ch = me.centre_pose()
+    my_pose, my_body = poses[gid]
+    cx, cy, _ = my_pose
     for oid, other in obs.items():
         if oid == gid:
             continue
-        ox, oy, oh = other.centre_pose()
-        if footprints_overlap((cx, cy, ch), Body(me.length_m, me.width_m),
-                              (ox, oy, oh), Body(other.length_m, other.width_m)):
+        other_pose, other_body = poses[oid]
+        ox, oy, _ = other_pose
+        if footprints_overlap(my_pose, my_body, other_pose, other_body):
             rec.collision = True
         key = (id(my_path), id(paths[oid]))
         if key not in conflicts:
@@ -232,6 +235,7 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
             d_other < -(other.length_m + me.width_m) / 2
         if rec.partner is None and not cleared:
             rec.partner = oid  # the first vehicle it plays with: crossing order is about this pair
+            rec.conflict_s = c.s_a
         if rec.partner == oid:
             _note_crossing(rec, gid, oid, d_me, d_other, t)
         if cleared:
@@ -246,6 +250,8 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
         nearest = min(nearest, d_me / scale)
         if oid not in game_ids:
             bg_dist[oid] = min(bg_dist.get(oid, math.inf), d_other / scale)
+    if s_me > rec.conflict_s and gid not in rec.crossed:
+        rec.crossed[gid] = t  # also when the partner has gone
     if accel == math.inf:
         t0 = clock_ns()
         accel = free_action(VehicleState(0.0, ego.speed_mps), rec.spec.params)

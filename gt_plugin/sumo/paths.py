@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol, Sequence
 
 __all__ = ["LaneSource", "Path", "Conflict", "build_path", "find_conflict", "PathError"]
@@ -52,10 +53,11 @@ class Path:
     lane_of_segment: tuple[str, ...]
 
     def offset_of(self, lane_id: str) -> float | None:
-        for lane, off in self.offsets:
-            if lane == lane_id:
-                return off
-        return None
+        return self._offset_map.get(lane_id)
+
+    @cached_property
+    def _offset_map(self) -> dict[str, float]:
+        return dict(self.offsets)
 
 
 @dataclass(frozen=True)

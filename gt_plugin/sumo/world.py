@@ -73,6 +73,7 @@ class SumoWorld:
             self._log.unlink(missing_ok=True)
             raise SumoStartError(reason) from None
         self._types: dict[str, tuple[float, float, float, float]] = {}
+        self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
         self._lane_cache: dict[str, tuple] = {}
 
     def _log_errors(self) -> str:
@@ -132,21 +133,34 @@ class SumoWorld:
         return t[2], t[3]
 
     def _type(self, vehicle_id: str) -> tuple[float, float, float, float]:
-        tid = self._ls.vehicle.getTypeID(vehicle_id)
-        t = self._types.get(tid)
+        """(length, width, accel, decel) of the vehicle's type, read once per vehicle."""
+        t = self._vehicle_types.get(vehicle_id)
         if t is None:
-            vt = self._ls.vehicletype
-            t = (vt.getLength(tid), vt.getWidth(tid), vt.getAccel(tid), vt.getDecel(tid))
-            self._types[tid] = t
+            tid = self._ls.vehicle.getTypeID(vehicle_id)
+            t = self._types.get(tid)
+            if t is None:
+                vt = self._ls.vehicletype
+                t = (vt.getLength(tid), vt.getWidth(tid), vt.getAccel(tid), vt.getDecel(tid))
+                self._types[tid] = t
+            self._vehicle_types[vehicle_id] = t
         return t
 
     def observe(self, vehicle_id: str) -> VehicleObservation:
+        """One vehicle's state, read with individual calls."""
         v = self._ls.vehicle
         length, width, _, _ = self._type(vehicle_id)
         x, y = v.getPosition(vehicle_id)
         return VehicleObservation(vehicle_id, v.getLaneID(vehicle_id), v.getLanePosition(vehicle_id),
                                   v.getSpeed(vehicle_id), v.getAcceleration(vehicle_id), x, y,
                                   v.getAngle(vehicle_id), length, width)
+
+    def observe_all(self, vehicle_ids: Sequence[str]) -> dict[str, VehicleObservation]:
+        """Every listed vehicle's state.
+
+        Direct reads, not subscriptions: they measured no faster here, and a subscribed vehicle
+        that someone else removes makes libsumo's next step raise.
+        """
+        return {vid: self.observe(vid) for vid in vehicle_ids}
 
     def take_control(self, vehicle_id: str) -> None:
         """Speed mode 0: SUMO applies the commanded speed exactly, ignoring right of way."""

@@ -1,0 +1,87 @@
+"""Collisions are never hidden; vehicles may leave mid-game; same inputs give the same trace."""
+
+from __future__ import annotations
+
+import csv
+
+from gt_plugin.sumo.loop import LoopOptions, TraceRecord, run_loop
+from gt_plugin.sumo.netgeom import NetLanes, place_pair
+from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
+from tests.integration.helpers import (CONSTANT_TYPE, GAME_TYPE, SHIPPED_CFG, SHIPPED_NET,
+                                       by_vehicle, game_vehicle, run_cli, write_case)
+
+
+def _placed(a: str = "W2C C2E", b: str = "S2C C2N"):
+    return place_pair(NetLanes(SHIPPED_NET), a.split(), b.split(), 10.0, 10.0, 4.0, 4.0)
+
+
+def test_a_collision_is_reported(tmp_path):
+    # an ego that does not care about collisions, at the obstacle's speed and distance: co-crossing
+    p = _placed()
+    ego = game_vehicle("ego", "W2C C2E", p.depart_pos_a_m, "nash", speed=4.0,
+                       extra='<param key="gt.theta_collision" value="1e-9"/>')
+    obstacle = (f'<vehicle id="obstacle" type="constant" depart="0" '
+                f'departPos="{p.depart_pos_b_m:.3f}" departSpeed="4" insertionChecks="none">'
+                '<route edges="S2C C2N"/></vehicle>')
+    cfg = write_case(tmp_path, SHIPPED_NET, [ego, obstacle], (GAME_TYPE, CONSTANT_TYPE), end=10)
+    r = run_cli(cfg, output=tmp_path / "o.csv")
+    assert r.code == 0, r.stderr
+    (row,) = r.rows
+    assert row["collision"] == "1"
+    assert float(row["min_distance_m"]) < 0.1
+    assert "YES" in r.stdout
+
+
+def test_partner_removed_mid_game_is_handled(tmp_path):
+    p = _placed()
+    vehicles = [game_vehicle("ego", "W2C C2E", p.depart_pos_a_m, "nash"),
+                game_vehicle("other", "S2C C2N", p.depart_pos_b_m, "nash")]
+    cfg = write_case(tmp_path, SHIPPED_NET, vehicles, end=20)
+    sumo_binary_env()
+    world = SumoWorld(cfg)
+    import libsumo
+
+    removed = []
+
+    def on_trace(rec: TraceRecord) -> None:
+        if rec.vehicle == "other" and rec.time_s >= 3.0 and not removed:
+            libsumo.vehicle.remove("other")
+            removed.append(rec.time_s)
+
+    try:
+        summaries = {s.vehicle: s for s in run_loop(world, LoopOptions(), on_trace)}
+    finally:
+        world.close()
+    assert removed and set(summaries) == {"ego", "other"}
+    assert summaries["other"].sim_end_s < 4.0
+    # without its partner the (symmetric, deadlocked) ego goes
+    assert summaries["ego"].clear_time_s > 3.0 and not summaries["ego"].collision
+
+
+def test_same_inputs_same_trace_except_wall_time(tmp_path):
+    traces = []
+    for k in range(2):
+        t = tmp_path / f"t{k}.csv"
+        r = run_cli(SHIPPED_CFG, "--trace", str(t), "--seed", "7")
+        assert r.code == 0, r.stderr
+        with open(t, newline="") as f:
+            traces.append([row[:-1] for row in csv.reader(f)])  # decision_us is wall time
+    assert traces[0] == traces[1] and len(traces[0]) > 500
+
+
+def test_extra_sumo_options_pass_through(tmp_path):
+    fcd = tmp_path / "fcd.xml"
+    r = run_cli(SHIPPED_CFG, "--end", "5", "--", "--fcd-output", str(fcd))
+    assert r.code == 0, r.stderr
+    assert "gt_leader" in fcd.read_text()
+    assert "5.0 s simulated" in r.stdout
+
+
+def test_output_appends(tmp_path):
+    out = tmp_path / "o.csv"
+    for _ in range(2):
+        assert run_cli(SHIPPED_CFG, "--end", "3", output=out).code == 0
+    rows = by_vehicle(run_cli(SHIPPED_CFG, "--end", "3", output=out).rows)
+    lines = out.read_text().splitlines()
+    assert len(lines) == 1 + 3 * 2 and lines[0].startswith("config,vehicle,controller")
+    assert set(rows) == {"gt_leader", "gt_follower"}
