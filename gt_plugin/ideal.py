@@ -15,26 +15,10 @@ from gt_plugin.controllers import Controller
 from gt_plugin.game import VehicleState
 from gt_plugin.game.model import separation_m
 from gt_plugin.geometry import QCAR2_BODY, Body, footprints_overlap, pose
-from gt_plugin.metrics import PairMetrics, classify, crossing_time, summarise_latency
+from gt_plugin.metrics import PairMetrics, pair_metrics
+from gt_plugin.trace import TRACE_COLUMNS, TraceRow
 
 __all__ = ["TraceRow", "PairResult", "simulate_pair", "TRACE_COLUMNS"]
-
-TRACE_COLUMNS = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
-                 "decision_us")
-
-
-@dataclass(frozen=True)
-class TraceRow:
-    """One vehicle at one sample: the state at ``time_s`` and the action chosen there."""
-
-    time_s: float
-    vehicle: str
-    controlled: bool
-    distance_m: float
-    speed_mps: float
-    accel_mps2: float
-    decision_us: float
-
 
 @dataclass(frozen=True)
 class PairResult:
@@ -83,18 +67,10 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
     names = ("ego", "obstacle")
     angles = (0.0, crossing_angle_rad)
     rows: list[TraceRow] = []
-    times: list[float] = []
-    dists: tuple[list[float], list[float]] = ([], [])
-    speeds: tuple[list[float], list[float]] = ([], [])
-    lat: tuple[list[float], list[float]] = ([], [])
     min_sep = math.inf
     collision_t = math.nan
     for k in range(steps + 1):
         t = round(k * dt_s, 9)
-        times.append(t)
-        for i in (0, 1):
-            dists[i].append(states[i].distance_m)
-            speeds[i].append(states[i].speed_mps)
         d1, d2 = states[0].distance_m, states[1].distance_m
         min_sep = min(min_sep, separation_m(d1, d2, cos_a))
         if math.isnan(collision_t) and footprints_overlap(pose(d1, angles[0]), body,
@@ -111,8 +87,6 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
             t0 = clock_ns()
             accels[i] = float(ctrls[i].decide(me, other))
             elapsed_us = (clock_ns() - t0) / 1000.0 if ctrls[i].is_game else math.nan
-            if ctrls[i].is_game and t >= latency_skip_s:
-                lat[i].append(elapsed_us)
             rows.append(TraceRow(t, names[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
                                  accels[i], elapsed_us))
         new = []
@@ -120,21 +94,5 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
             v = max(states[i].speed_mps + accels[i] * dt_s, 0.0)
             new.append(VehicleState(states[i].distance_m - v * dt_s, v))
         states = new
-    duration = steps * dt_s
-    avg = [(dists[i][0] - dists[i][-1]) / duration if duration > 0 else math.nan for i in (0, 1)]
-    ego_clear = crossing_time(times, dists[0])
-    obs_clear = crossing_time(times, dists[1])
-    collided = not math.isnan(collision_t)
-    metrics = PairMetrics(
-        min_distance_m=min_sep,
-        ego_avg_speed_mps=avg[0],
-        obstacle_avg_speed_mps=avg[1],
-        ego_latency=summarise_latency(lat[0]),
-        obstacle_latency=summarise_latency(lat[1]),
-        collision=collided,
-        collision_time_s=collision_t,
-        ego_clear_time_s=ego_clear,
-        obstacle_clear_time_s=obs_clear,
-        outcome=classify(collided, ego_clear, obs_clear),
-    )
+    metrics = pair_metrics(rows, min_sep, collision_t, latency_skip_s)
     return PairResult(tuple(rows), metrics)

@@ -7,11 +7,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-__all__ = ["REST_SPEED_MPS", "PairMetrics", "LatencySummary", "summarise_latency", "crossing_time", "classify"]
+if TYPE_CHECKING:
+    from gt_plugin.trace import TraceRow
+
+__all__ = ["REST_SPEED_MPS", "PairMetrics", "LatencySummary", "summarise_latency", "crossing_time",
+           "classify", "pair_metrics"]
 
 # Below this a vehicle is at rest: Euler steps of 0.05 m/s leave float residues such as 1.4e-17.
 REST_SPEED_MPS = 1e-6
@@ -92,3 +96,49 @@ def classify(collision: bool, ego_clear_s: float, obstacle_clear_s: float) -> st
     if e and (not o or ego_clear_s < obstacle_clear_s):
         return "ego_first"
     return "obstacle_first"
+
+
+def pair_metrics(trace: Sequence["TraceRow"], min_distance_m: float, collision_time_s: float,
+                 latency_skip_s: float = 0.0) -> PairMetrics:
+    """The metrics of a two-vehicle run from its trace (vehicles named ``ego`` and ``obstacle``).
+
+    Parameters
+    ----------
+    trace
+        Rows in time order; ``distance_m`` is to the pair's conflict point.
+    min_distance_m
+        Smallest centre-to-centre distance over the run (the stage measures it in its geometry).
+    collision_time_s
+        First sample at which the bodies overlapped (or the simulator reported a collision); NaN if
+        none.
+    latency_skip_s
+        Decisions before this time are left out of the latency figures (the paper drops 2 s).
+    """
+    per: dict[str, tuple[list[float], list[float], list[float]]] = {
+        "ego": ([], [], []), "obstacle": ([], [], [])}
+    for r in trace:
+        times, dists, lat = per[r.vehicle]
+        times.append(r.time_s)
+        dists.append(r.distance_m)
+        if r.time_s >= latency_skip_s - 1e-9 and math.isfinite(r.decision_us):
+            lat.append(r.decision_us)
+
+    def avg_speed(times: list[float], dists: list[float]) -> float:
+        span = times[-1] - times[0] if times else 0.0
+        return (dists[0] - dists[-1]) / span if span > 0 else float("nan")
+
+    ego_clear = crossing_time(per["ego"][0], per["ego"][1])
+    obs_clear = crossing_time(per["obstacle"][0], per["obstacle"][1])
+    collided = not math.isnan(collision_time_s)
+    return PairMetrics(
+        min_distance_m=min_distance_m,
+        ego_avg_speed_mps=avg_speed(per["ego"][0], per["ego"][1]),
+        obstacle_avg_speed_mps=avg_speed(per["obstacle"][0], per["obstacle"][1]),
+        ego_latency=summarise_latency(per["ego"][2]),
+        obstacle_latency=summarise_latency(per["obstacle"][2]),
+        collision=collided,
+        collision_time_s=collision_time_s,
+        ego_clear_time_s=ego_clear,
+        obstacle_clear_time_s=obs_clear,
+        outcome=classify(collided, ego_clear, obs_clear),
+    )

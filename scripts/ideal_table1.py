@@ -13,7 +13,7 @@ from gt_plugin.ideal import simulate_pair
 from gt_plugin.scenario import build_controller, load_cases
 
 ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT / "gt_plugin" / "data" / "table1_simulation.csv"
+PAPER = ROOT / "analysis" / "paper" / "table1_simulation.csv"
 
 
 def main(argv: list[str]) -> int:

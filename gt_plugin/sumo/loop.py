@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Collection
+from typing import Callable, Collection, Mapping
 
 from gt_plugin.controllers import Controller
 from gt_plugin.game import GameParams, VehicleState, free_action, warm_up
@@ -37,6 +37,10 @@ SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", 
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
                    "collision", "crossed_first", "clear_time_s", "sim_end_s")
 _MIN_ANGLE = 0.01  # [rad] keeps merges (near-parallel paths) inside GameParams' open range
+# States enter the controller rounded to 1 nm (1 nm/s): lane arithmetic leaves residues of ~1e-14 m
+# (95.8 + 5.8 - 91.6 != 10 exactly) that are not physical but would break the model's exact ties,
+# such as the symmetric deadlock of the paper's case 1A. 1 nm is far below any sensor's resolution.
+_RESOLUTION_DIGITS = 9
 
 
 @dataclass(frozen=True)
@@ -110,7 +114,9 @@ class _Record:
 def run_loop(world: SumoWorld, options: LoopOptions,
              on_trace: Callable[[TraceRecord], None] | None = None,
              on_done: Callable[[VehicleSummary], None] | None = None,
-             clock_ns: Callable[[], int] = time.perf_counter_ns) -> list[VehicleSummary]:
+             clock_ns: Callable[[], int] = time.perf_counter_ns,
+             on_step: Callable[[float, Mapping[str, VehicleObservation]], None] | None = None,
+             ) -> list[VehicleSummary]:
     """Run the simulation to its end (or ``options.end_s``) with the game controllers in the loop.
 
     Parameters
@@ -125,6 +131,8 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         Called with a game vehicle's summary when it leaves (or at the end).
     clock_ns
         Times each decision.
+    on_step
+        Called each step with the time and every vehicle's observation, before the decisions.
 
     Raises
     ------
@@ -165,6 +173,8 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         if not present and world.min_expected() == 0:
             break
         obs = world.observe_all(present)
+        if on_step:
+            on_step(t, obs)
         for vid, o in obs.items():
             p = paths.get(vid)
             if p is None or p.offset_of(o.lane_id) is None:
@@ -210,7 +220,7 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
     me = obs[gid]
     my_path = paths[gid]
     s_me = _centre_s(my_path, me)
-    ego = VehicleState(0.0, me.speed_mps / scale)
+    ego = VehicleState(0.0, round(me.speed_mps / scale, _RESOLUTION_DIGITS))
     accel = math.inf
     nearest = math.inf
     elapsed_ns = 0
@@ -243,8 +253,9 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
         rec.min_dist_m = min(rec.min_dist_m, math.hypot(cx - ox, cy - oy) / scale)
         ctrl = _controller_for(rec, c.angle_rad)
         t0 = clock_ns()
-        a = ctrl.decide(VehicleState(d_me / scale, ego.speed_mps),
-                        VehicleState(d_other / scale, other.speed_mps / scale))
+        a = ctrl.decide(VehicleState(round(d_me / scale, _RESOLUTION_DIGITS), ego.speed_mps),
+                        VehicleState(round(d_other / scale, _RESOLUTION_DIGITS),
+                                     round(other.speed_mps / scale, _RESOLUTION_DIGITS)))
         elapsed_ns += clock_ns() - t0
         accel = min(accel, a)
         nearest = min(nearest, d_me / scale)

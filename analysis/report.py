@@ -1,0 +1,248 @@
+"""``python -m analysis.report results.csv [more.csv ...] --out report/ [--traces DIR ...]``.
+
+Reads batch result files (and optionally the trace folders the batch wrote) and writes:
+
+- ``tables.md``: Table I (ideal / sumo rows) and Table II (hil rows, and any file holding the
+  hardware cases) as the paper lays them out, our trial means and spread beside the paper's figures,
+  the share of trials with each outcome and whether the case matches the paper's behaviour;
+- one PNG per stage and case: distance to the conflict point and speed against time for both
+  vehicles, from a representative trial (the first whose outcome is the case's most common one);
+- a stage comparison of the hardware cases: the outcome shares on each stage side by side.
+
+It reads files only (pandas, matplotlib); it imports nothing of the simulator.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import pandas as pd
+
+__all__ = ["main", "load_results", "NotAResultsFile"]
+
+RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_role",
+                  "obstacle_controller", "obstacle_role", "min_distance_m", "ego_avg_speed_mps",
+                  "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
+                  "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
+                  "obstacle_clear_time_s", "error")
+TRACE_COLUMNS = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
+                 "decision_us")
+PAPER = Path(__file__).resolve().parent / "paper"
+HARDWARE_ONLY_IDS = {"3A", "3B", "4E"}  # case ids that exist in Table II only
+STAGE_ORDER = ("ideal", "sumo", "hil")
+
+
+class NotAResultsFile(Exception):
+    """A file that is not a batch results CSV."""
+
+
+def load_results(paths: Sequence[Path]) -> pd.DataFrame:
+    """Concatenate result files, tagging each row with its ``table`` (I or II) and ``source``.
+
+    A file is compared with Table II if it holds hil rows or a hardware-only case id (3A, 3B,
+    4E); otherwise with Table I.
+
+    Raises
+    ------
+    NotAResultsFile
+        Naming the file and the columns it lacks.
+    """
+    frames = []
+    for p in paths:
+        try:
+            df = pd.read_csv(p, dtype={"scenario": str, "error": str}, keep_default_na=False,
+                             na_values=["nan", ""])
+        except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+            raise NotAResultsFile(f"{p}: cannot be read as CSV: {exc}") from None
+        missing = [c for c in RESULT_COLUMNS if c not in df.columns]
+        if missing:
+            raise NotAResultsFile(f"{p}: not a results file (missing columns: "
+                                  f"{', '.join(missing)})")
+        hardware = (df["stage"] == "hil").any() or df["scenario"].isin(HARDWARE_ONLY_IDS).any()
+        df["table"] = "II" if hardware else "I"
+        df["source"] = str(p)
+        df["error"] = df["error"].fillna("")
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def _paper(table: str) -> pd.DataFrame:
+    name = "table1_simulation.csv" if table == "I" else "table2_hardware.csv"
+    return pd.read_csv(PAPER / name, dtype={"case": str}).set_index("case")
+
+
+def _mean_sd(s: pd.Series, scale: float = 1.0, digits: int = 3) -> str:
+    s = s.dropna() * scale
+    if s.empty:
+        return "-"
+    if len(s) == 1 or s.std() < 0.5 * 10 ** -digits:
+        return f"{s.mean():.{digits}f}"
+    return f"{s.mean():.{digits}f} ± {s.std():.{digits}f}"
+
+
+def _shares(outcomes: pd.Series) -> str:
+    counts = outcomes.value_counts()
+    n = counts.sum()
+    return ", ".join(f"{k} {100 * v / n:.0f}%" for k, v in counts.items())
+
+
+def _case_order(ids: Sequence[str], paper: pd.DataFrame) -> list[str]:
+    known = [c for c in paper.index if c in set(ids)]
+    return known + sorted(set(ids) - set(known))
+
+
+def table_md(df: pd.DataFrame, table: str, stage: str) -> str:
+    """One paper table for one stage, our figures beside the paper's."""
+    paper = _paper(table)
+    ok = df[df["error"] == ""]
+    lines = [f"### Table {table}, {stage} stage ({ok['trial'].nunique()} trials per case, "
+             f"{len(df) - len(ok)} failed)", ""]
+    if table == "I":
+        lines += ["| case | configuration | min distance m (paper) | ego avg speed m/s (paper) | "
+                  "p95 latency us (paper) | outcomes | paper's behaviour (expected) | matches |",
+                  "|---|---|---|---|---|---|---|---|"]
+    else:
+        lines += ["| case | configuration | WCET ms (paper) | mean latency ms (paper) | "
+                  "min distance m | outcomes | paper's behaviour (expected) | matches |",
+                  "|---|---|---|---|---|---|---|---|"]
+    for case in _case_order(list(df["scenario"].unique()), paper):
+        rows = ok[ok["scenario"] == case]
+        p = paper.loc[case] if case in paper.index else None
+        conf = p["configuration"] if p is not None else ""
+        behaviour = p["observed_behaviour"] if p is not None else "(not in the paper)"
+        expected = df[df["scenario"] == case]["expected_outcome"].iloc[0]
+        match = f"{100 * rows['matches_paper'].mean():.0f}%" if len(rows) else "-"
+        outcomes = _shares(rows["outcome"]) if len(rows) else "all failed"
+        if table == "I":
+            def paper_val(col: str) -> str:
+                return f"{p[col]:.3f}" if p is not None else "-"
+            lines.append(
+                f"| {case} | {conf} | {_mean_sd(rows['min_distance_m'])} "
+                f"({paper_val('min_distance_m')}) | {_mean_sd(rows['ego_avg_speed_mps'])} "
+                f"({paper_val('ego_avg_speed_mps')}) | {_mean_sd(rows['decision_p95_us'], 1, 2)} "
+                f"({paper_val('latency_p95_us')}) | {outcomes} | {behaviour} ({expected}) "
+                f"| {match} |")
+        else:
+            wcet = f"{p['wcet_ms']:.4f}" if p is not None else "-"
+            mean = f"{p['mean_latency_ms']:.4f}" if p is not None else "-"
+            lines.append(
+                f"| {case} | {conf} | {_mean_sd(rows['decision_wcet_us'], 1e-3, 4)} ({wcet}) | "
+                f"{_mean_sd(rows['decision_mean_us'], 1e-3, 4)} ({mean}) | "
+                f"{_mean_sd(rows['min_distance_m'])} | {outcomes} | {behaviour} ({expected}) "
+                f"| {match} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def comparison_md(df: pd.DataFrame) -> str:
+    """The hardware cases' outcomes on every stage present, side by side."""
+    hw = df[(df["table"] == "II") & (df["error"] == "")]
+    if hw.empty:
+        return ""
+    stages = [s for s in STAGE_ORDER if s in set(hw["stage"])]
+    paper = _paper("II")
+    lines = ["## Stage comparison (hardware cases)", "",
+             "| case | " + " | ".join(stages) + " | paper (hardware) |",
+             "|---|" + "---|" * len(stages) + "---|"]
+    for case in _case_order(list(hw["scenario"].unique()), paper):
+        cells = []
+        for st in stages:
+            r = hw[(hw["scenario"] == case) & (hw["stage"] == st)]
+            cells.append(_shares(r["outcome"]) if len(r) else "-")
+        exp = hw[hw["scenario"] == case]["expected_outcome"].iloc[0]
+        lines.append(f"| {case} | " + " | ".join(cells) + f" | {exp} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def trace_folders(dirs: Sequence[Path]) -> dict[str, list[Path]]:
+    """Trace folders by the paper table they belong to (the batch writes DIR/<scenario stem>/).
+
+    A folder is Table II's if it holds hil traces or hardware-only cases (3A, 3B, 4E), the same
+    rule as for result files.
+    """
+    out: dict[str, list[Path]] = {"I": [], "II": []}
+    for d in dirs:
+        for folder in [d] + sorted(p for p in d.iterdir() if p.is_dir()) if d.is_dir() else []:
+            names = [p.name for p in folder.glob("*.csv")]
+            if not names:
+                continue
+            hardware = any("_hil_" in n or n.split("_")[0] in HARDWARE_ONLY_IDS for n in names)
+            out["II" if hardware else "I"].append(folder)
+    return out
+
+
+def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path) -> list[Path]:
+    """One PNG per (table, stage, case) with a trace found; returns the files written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    written = []
+    folders = trace_folders(trace_dirs)
+    ok = df[df["error"] == ""]
+    for (table, stage, case), rows in ok.groupby(["table", "stage", "scenario"], sort=True):
+        modal = rows["outcome"].value_counts().index[0]
+        rep = rows[rows["outcome"] == modal].sort_values("trial").iloc[0]
+        name = f"{case}_{stage}_{int(rep['trial']):04d}.csv"
+        path = next((f / name for f in folders[table] if (f / name).exists()), None)
+        if path is None:
+            continue
+        tr = pd.read_csv(path)
+        if tuple(tr.columns) != TRACE_COLUMNS:
+            raise NotAResultsFile(f"{path}: not a trace file (columns {', '.join(tr.columns)})")
+        fig, (ax_d, ax_v) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+        for vehicle, g in tr.groupby("vehicle"):
+            ax_d.plot(g["time_s"], g["distance_m"], label=vehicle)
+            ax_v.plot(g["time_s"], g["speed_mps"], label=vehicle)
+        ax_d.axhline(0.0, color="grey", lw=0.8, ls=":")
+        ax_d.set_ylabel("distance to conflict [m]")
+        ax_v.set_ylabel("speed [m/s]")
+        ax_v.set_xlabel("time [s]")
+        ax_d.legend(loc="best")
+        ax_d.set_title(f"Table {table} case {case}, {stage}, trial {int(rep['trial'])}: {modal} "
+                       f"(paper: {rep['expected_outcome']})")
+        fig.tight_layout()
+        png = out / f"table{table}_{stage}_{case}.png"
+        fig.savefig(png, dpi=100)
+        plt.close(fig)
+        written.append(png)
+    return written
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for a file that is not a results file)."""
+    ap = argparse.ArgumentParser(prog="python -m analysis.report", description=__doc__.split("\n")[0])
+    ap.add_argument("results", nargs="+", type=Path)
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--traces", type=Path, nargs="*", default=[])
+    args = ap.parse_args(argv)
+    try:
+        df = load_results(args.results)
+        args.out.mkdir(parents=True, exist_ok=True)
+        parts = ["# Results beside the paper", "",
+                 "Ours: trial mean ± standard deviation; the paper's figure in brackets. "
+                 "Outcomes: share of trials. Matches: share of trials whose outcome is the "
+                 "paper's behaviour as we read it (scenarios/*.toml).", ""]
+        for (table, stage), g in sorted(df.groupby(["table", "stage"]),
+                                        key=lambda kv: (kv[0][0], STAGE_ORDER.index(kv[0][1])
+                                                        if kv[0][1] in STAGE_ORDER else 9)):
+            parts.append(table_md(g, table, stage))
+        parts.append(comparison_md(df))
+        pngs = plot_cases(df, args.traces, args.out) if args.traces else []
+        if pngs:
+            parts += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in pngs] + [""]
+        (args.out / "tables.md").write_text("\n".join(parts), encoding="utf-8")
+    except NotAResultsFile as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out / 'tables.md'} and {len(pngs)} figure(s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

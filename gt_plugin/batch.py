@@ -1,0 +1,333 @@
+"""``python -m gt_plugin.batch SCENARIOS.toml --stage ideal|sumo|hil``: the paper's matrix, N trials.
+
+One CSV row per trial, written in (case, trial) order and flushed as soon as the rows before it are
+done, so an interrupted batch loses nothing already written and ``--resume`` continues it into the
+same file it would have written uninterrupted. A trial that raises becomes a row with ``error``
+filled; the exit code is then 1. Bad arguments or a bad scenario file: one line, exit code 2.
+
+Trial ``k`` of a batch with ``--seed S`` uses the seed ``trial_seed(S, k)`` (numpy SeedSequence of
+``[S, k]``), whatever else the batch holds: ``--only ID --seed S --trials N`` reproduces that case's
+first N rows exactly (byte for byte with ``--no-timing``; otherwise but for the wall-clock latency
+columns).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import os
+import sys
+import tempfile
+import time
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Callable, Iterable, Iterator, Sequence
+
+import numpy as np
+
+from gt_plugin.game import warm_up
+from gt_plugin.ideal import PairResult, simulate_pair
+from gt_plugin.scenario import CaseSpec, ScenarioError, build_controller, load_cases
+from gt_plugin.trace import TRACE_COLUMNS
+
+__all__ = ["RESULT_COLUMNS", "STAGES", "TrialTask", "trial_seed", "run_trial", "main"]
+
+RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_role",
+                  "obstacle_controller", "obstacle_role", "min_distance_m", "ego_avg_speed_mps",
+                  "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
+                  "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
+                  "obstacle_clear_time_s", "error")
+TIMING_COLUMNS = ("decision_mean_us", "decision_p95_us", "decision_wcet_us")
+STAGES = ("ideal", "sumo", "hil")
+LATENCY_SKIP_S = 2.0  # the paper drops the first 2 s of each trace from its timing figures
+
+
+@dataclass(frozen=True)
+class TrialTask:
+    """One trial to run: everything a worker process needs (picklable)."""
+
+    case: CaseSpec
+    stage: str
+    trial: int
+    seed: int
+    traces_dir: str | None = None
+    timing: bool = True
+    scenario_stem: str = "scenarios"
+
+
+def trial_seed(batch_seed: int, trial: int) -> int:
+    """The seed of trial ``trial`` of a batch started with ``batch_seed`` (31-bit)."""
+    state = np.random.SeedSequence([batch_seed, trial]).generate_state(1)[0]
+    return int(state) & 0x7FFFFFFF
+
+
+def _run_stage(task: TrialTask) -> PairResult:
+    c = task.case
+    warm_up(c.params)  # a worker's first trial must not time the kernel cache load
+    if task.stage == "ideal":
+        return simulate_pair(build_controller(c.ego, c.params), build_controller(c.obstacle, c.params),
+                             c.ego.initial_state, c.obstacle.initial_state, c.duration_s,
+                             c.params.dt_s, c.params.crossing_angle_rad,
+                             latency_skip_s=LATENCY_SKIP_S)
+    if task.stage == "sumo":
+        from gt_plugin.sumo.cases import run_case_in_sumo
+
+        with tempfile.TemporaryDirectory(prefix="gt_batch_") as work:
+            return run_case_in_sumo(c, Path(work), seed=task.seed, latency_skip_s=LATENCY_SKIP_S)
+    if task.stage == "hil":
+        from hil_bridge.cases import run_case_on_hil
+
+        with tempfile.TemporaryDirectory(prefix="gt_batch_") as work:
+            return run_case_on_hil(c, Path(work), seed=task.seed, latency_skip_s=LATENCY_SKIP_S)
+    raise ValueError(f"unknown stage {task.stage!r}")
+
+
+def run_trial(task: TrialTask) -> dict[str, str]:
+    """Run one trial and return its CSV row (strings); an exception becomes the ``error`` field."""
+    c = task.case
+    row = {
+        "scenario": c.id, "stage": task.stage, "trial": str(task.trial), "seed": str(task.seed),
+        "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
+        "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
+        "expected_outcome": c.expected_outcome,
+    }
+    try:
+        result = _run_stage(task)
+    except Exception as exc:  # a failing trial must not stop the batch
+        row.update({k: "" for k in RESULT_COLUMNS if k not in row})
+        row["error"] = " ".join(f"{type(exc).__name__}: {exc}".split())
+        return row
+    m = result.metrics
+    lat = m.ego_latency
+    row.update({
+        "min_distance_m": _fmt(m.min_distance_m),
+        "ego_avg_speed_mps": _fmt(m.ego_avg_speed_mps),
+        "decision_mean_us": _fmt(lat.mean_us) if task.timing else "",
+        "decision_p95_us": _fmt(lat.p95_us) if task.timing else "",
+        "decision_wcet_us": _fmt(lat.max_us) if task.timing else "",
+        "collision": "1" if m.collision else "0",
+        "outcome": m.outcome,
+        "matches_paper": "1" if m.outcome == c.expected_outcome else "0",
+        "ego_clear_time_s": _fmt(m.ego_clear_time_s),
+        "obstacle_clear_time_s": _fmt(m.obstacle_clear_time_s),
+        "error": "",
+    })
+    if task.traces_dir:
+        _write_trace(Path(task.traces_dir) / task.scenario_stem
+                     / trace_name(c.id, task.stage, task.trial), result, task.timing)
+    return row
+
+
+def trace_name(case_id: str, stage: str, trial: int) -> str:
+    """File name of a trial's trace, in ``--traces DIR/<scenario file stem>/``."""
+    return f"{case_id}_{stage}_{trial:04d}.csv"
+
+
+def _write_trace(path: Path, result: PairResult, timing: bool) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(TRACE_COLUMNS)
+        for r in result.trace:
+            w.writerow([_fmt(r.time_s), r.vehicle, "1" if r.controlled else "0", _fmt(r.distance_m),
+                        _fmt(r.speed_mps), _fmt(r.accel_mps2),
+                        _fmt(r.decision_us) if timing else ""])
+    os.replace(tmp, path)  # a killed batch never leaves half a trace
+
+
+def _fmt(x: float) -> str:
+    return "nan" if math.isnan(x) else format(x, ".10g")
+
+
+# --- scheduling ------------------------------------------------------------------------------
+
+
+def _ordered(results: Iterable[tuple[int, dict[str, str]]], n: int
+             ) -> Iterator[dict[str, str]]:
+    """Yield rows in task order as soon as all earlier ones are in (results arrive in any order)."""
+    pending: dict[int, dict[str, str]] = {}
+    nxt = 0
+    for idx, row in results:
+        pending[idx] = row
+        while nxt in pending:
+            yield pending.pop(nxt)
+            nxt += 1
+    assert nxt == n and not pending
+
+
+def _local(tasks: list[TrialTask], workers: int) -> Iterator[tuple[int, dict[str, str]]]:
+    if workers <= 1:
+        for i, t in enumerate(tasks):
+            yield i, run_trial(t)
+        return
+    # processes, never threads: libsumo holds one simulation per process
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        futures: dict[Future, int] = {ex.submit(run_trial, t): i for i, t in enumerate(tasks)}
+        for f in as_completed(futures):
+            yield futures[f], f.result()
+
+
+def _dask(tasks: list[TrialTask], address: str) -> Iterator[tuple[int, dict[str, str]]]:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError:
+        raise UsageError("--scheduler needs Dask: pip install 'gt-sumo[dask]'") from None
+    try:
+        client = Client(address, timeout="10s")
+    except OSError as exc:
+        raise UsageError(f"--scheduler {address}: cannot connect: {exc}") from None
+    try:
+        futures = client.map(run_trial, tasks, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for f in dask_completed(futures):
+            yield index[f.key], f.result()
+    finally:
+        client.close()
+
+
+class UsageError(Exception):
+    """Bad arguments: one line, exit code 2."""
+
+
+class _Progress:
+    """One status line on a terminal (cases, trials, elapsed, remaining); silent otherwise."""
+
+    def __init__(self, total: int, cases: int, stream: IO[str]) -> None:
+        self.total, self.cases, self.stream = total, cases, stream
+        self.on = stream.isatty()
+        self.done = 0
+        self.t0 = time.monotonic()
+
+    def tick(self, row: dict[str, str]) -> None:
+        self.done += 1
+        if not self.on:
+            return
+        el = time.monotonic() - self.t0
+        rem = el / self.done * (self.total - self.done)
+        width = 24
+        fill = int(width * self.done / max(self.total, 1))
+        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} trials "
+                          f"of {self.cases} cases (now {row['scenario']}), elapsed "
+                          f"{_clock(el)}, remaining {_clock(rem)} ")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.on:
+            self.stream.write("\n")
+
+
+def _clock(s: float) -> str:
+    m, sec = divmod(int(s), 60)
+    return f"{m}:{sec:02d}"
+
+
+def _existing(path: Path) -> set[tuple[str, str, str]]:
+    """Keys of the rows already in a results file; drops a half-written last line."""
+    if not path.exists() or path.stat().st_size == 0:
+        return set()
+    data = path.read_bytes()
+    if not data.endswith(b"\n"):
+        cut = data.rfind(b"\n") + 1
+        with open(path, "r+b") as f:
+            f.truncate(cut)
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        if tuple(reader.fieldnames or ()) != RESULT_COLUMNS:
+            raise UsageError(f"{path}: not a results file of this tool (its header differs); "
+                             "cannot --resume into it")
+        return {(r["scenario"], r["stage"], r["trial"]) for r in reader}
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m gt_plugin.batch",
+                                 description="Run a scenario matrix on one stage, N trials each.")
+    ap.add_argument("scenarios", type=Path)
+    ap.add_argument("--stage", choices=STAGES, required=True)
+    ap.add_argument("--trials", type=int, default=1, help="trials per case (the paper: 100)")
+    ap.add_argument("--only", help="comma-separated case ids")
+    ap.add_argument("--seed", type=int, default=0, help="batch seed (trial seeds derive from it)")
+    ap.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 1)),
+                    help="local worker processes")
+    ap.add_argument("--output", type=Path, help="results CSV (default: standard output)")
+    ap.add_argument("--traces", type=Path, help="folder for each trial's per-step trace")
+    ap.add_argument("--resume", action="store_true", help="skip the rows already in --output")
+    ap.add_argument("--scheduler", help="address of a running Dask distributed scheduler")
+    ap.add_argument("--no-timing", action="store_true",
+                    help="leave the wall-clock latency columns empty (byte-identical reruns)")
+    return ap
+
+
+def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    args = _parser().parse_args(argv)
+    try:
+        return _run(args, progress_stream or sys.stderr)
+    except (UsageError, ScenarioError) as exc:
+        print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
+
+
+def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
+    if args.trials < 1:
+        raise UsageError(f"--trials {args.trials}: must be >= 1")
+    if args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be >= 1")
+    if args.resume and not args.output:
+        raise UsageError("--resume needs --output")
+    cases = load_cases(args.scenarios)
+    if args.only:
+        wanted = [x.strip() for x in args.only.split(",") if x.strip()]
+        known = {c.id for c in cases}
+        unknown = [w for w in wanted if w not in known]
+        if unknown:
+            raise UsageError(f"--only: no case {', '.join(unknown)} in {args.scenarios} "
+                             f"(it has {', '.join(sorted(known))})")
+        cases = [c for c in cases if c.id in wanted]
+    done = _existing(args.output) if args.resume else set()
+    tasks = [TrialTask(c, args.stage, k, trial_seed(args.seed, k),
+                       str(args.traces) if args.traces else None, not args.no_timing,
+                       args.scenarios.stem)
+             for c in cases for k in range(args.trials)
+             if (c.id, args.stage, str(k)) not in done]
+    out: IO[str]
+    if args.output:
+        new = not args.output.exists() or args.output.stat().st_size == 0
+        if not args.resume and not new:
+            args.output.unlink()
+            new = True
+        out = open(args.output, "a", newline="", encoding="utf-8")
+    else:
+        new, out = True, sys.stdout
+    writer = csv.DictWriter(out, fieldnames=RESULT_COLUMNS)
+    if new:
+        writer.writeheader()
+        out.flush()
+    source: Callable[[], Iterator[tuple[int, dict[str, str]]]]
+    if args.scheduler:
+        source = lambda: _dask(tasks, args.scheduler)  # noqa: E731
+    else:
+        source = lambda: _local(tasks, args.workers)  # noqa: E731
+    progress = _Progress(len(tasks), len(cases), progress_stream)
+    failed = 0
+    try:
+        for row in _ordered(source(), len(tasks)):
+            writer.writerow(row)
+            out.flush()
+            failed += bool(row["error"])
+            progress.tick(row)
+    finally:
+        progress.close()
+        if out is not sys.stdout:
+            out.close()
+    if failed:
+        print(f"{failed} of {len(tasks)} trials failed (see the error column)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
