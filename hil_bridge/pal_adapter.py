@@ -1,0 +1,168 @@
+"""The :class:`~hil_bridge.protocol.QCar2` protocol over Quanser's ``pal.products.qcar.QCar``.
+
+Quanser's ``pal`` is not on PyPI (it ships with Quanser's installers), so it is imported lazily,
+in the constructor only: importing ``hil_bridge`` never imports it. Clipping stays Quanser's job:
+the adapter passes throttle and steering through unchanged, refusing only non-finite values, which
+pal's ``np.clip`` would pass on to the motor as NaN.
+
+pal's ``read()`` leaves numpy buffers (1-element arrays, views into its read buffers) in its
+attributes; the adapter mirrors them as plain floats, an int and copied arrays.
+
+Caveat not handled here: ``import pal.products.qcar`` itself runs Quanser's configuration check,
+which on a virtual car may prompt on stdin when ``qcar_config.json`` is missing. A headless run
+must make sure that file exists before constructing :class:`PalQCar2`.
+"""
+
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from hil_bridge import _checks
+from hil_bridge.constants import DEFAULT_FREQUENCY_HZ, DEFAULT_HIL_PORT, DEFAULT_PWM_LIMIT
+from hil_bridge.protocol import CarTerminatedError, ZeroOnExit
+
+__all__ = ["PalQCar2", "QCarUnavailableError"]
+
+_PAL_QCAR_MODULE = "pal.products.qcar"
+
+
+class QCarUnavailableError(RuntimeError):
+    """Quanser's ``pal`` cannot be imported, or it found no QCar."""
+
+
+def _import_pal_qcar() -> ModuleType:
+    try:
+        return importlib.import_module(_PAL_QCAR_MODULE)
+    except ImportError as err:
+        raise QCarUnavailableError(
+            f"Quanser's pal package is not installed: {err}. It comes with Quanser's installers "
+            "(it is not on PyPI); without it, use hil_bridge.SimulatedQCar2.") from err
+    except Exception as err:
+        # pal's module body does hardware and config checks (os.getlogin() raises OSError
+        # without a login terminal; HILError on a bad config): the car is unavailable, not a bug.
+        raise QCarUnavailableError(
+            f"Quanser's pal package is installed but failed to import: {err!r}") from err
+
+
+def _first_float(value: Any) -> float:
+    return float(np.asarray(value, dtype=np.float64).reshape(-1)[0])
+
+
+def _vector3(value: Any) -> npt.NDArray[np.float64]:
+    # A copy: pal's attributes are views into buffers it overwrites on the next read.
+    return np.array(value, dtype=np.float64).reshape(3)
+
+
+class PalQCar2(ZeroOnExit):
+    """Quanser's real (or virtual) QCar 2 through ``pal``, as a :class:`~hil_bridge.protocol.QCar2`.
+
+    Parameters
+    ----------
+    read_mode
+        pal's ``readMode``: 0 immediate I/O, 1 task-based I/O.
+    frequency_hz
+        pal's ``frequency``: sample rate of task-based I/O [Hz].
+    pwm_limit
+        pal's ``pwmLimit``: throttle clip [-].
+    steering_bias_rad
+        pal's ``steeringBias``: offset added to the steering command [rad].
+    hil_port
+        pal's ``hilPort``: TCP port of the virtual car's HIL card.
+
+    Raises
+    ------
+    QCarUnavailableError
+        If ``pal.products.qcar`` cannot be imported, or pal reports that it found no QCar.
+    """
+
+    def __init__(self, *, read_mode: int = 0, frequency_hz: float = DEFAULT_FREQUENCY_HZ,
+                 pwm_limit: float = DEFAULT_PWM_LIMIT, steering_bias_rad: float = 0.0,
+                 hil_port: int = DEFAULT_HIL_PORT) -> None:
+        if read_mode not in (0, 1):
+            raise ValueError(f"read_mode must be 0 or 1, got {read_mode!r}")
+        qcar_module = _import_pal_qcar()
+        self._car: Any = qcar_module.QCar(
+            readMode=read_mode, frequency=frequency_hz, pwmLimit=pwm_limit,
+            steeringBias=steering_bias_rad, hilPort=hil_port)
+        # pal prints "No QCar found!" and returns a half-built object when its config says
+        # carType 0; fail here rather than with an AttributeError on the first write.
+        if getattr(self._car, "carType", None) == 0:
+            raise QCarUnavailableError("Quanser's pal found no QCar (carType 0 in qcar_config.json)")
+        self._pwm_limit = float(pwm_limit)
+        self._terminated = False
+        self.motorTach: float = 0.0
+        self.motorEncoder: int = 0
+        self.gyroscope: npt.NDArray[np.float64] = np.zeros(3)
+        self.accelerometer: npt.NDArray[np.float64] = np.zeros(3)
+        self.motorCurrent: float = 0.0
+        self.batteryVoltage: float = 0.0
+
+    @property
+    def pwmLimit(self) -> float:
+        """The throttle clip the car was opened with [-] (pal sets it on the card at start)."""
+        return self._pwm_limit
+
+    @property
+    def is_terminated(self) -> bool:
+        """Whether ``terminate()`` has been called."""
+        return self._terminated
+
+    def read(self) -> None:
+        """Forward to pal's ``read()`` and mirror its readings.
+
+        Raises
+        ------
+        CarTerminatedError
+            After ``terminate()`` (pal's card is closed).
+        """
+        if self._terminated:
+            raise CarTerminatedError("PalQCar2.read() after terminate(): the card is closed")
+        car = self._car
+        car.read()
+        self.motorTach = _first_float(car.motorTach)
+        self.motorEncoder = int(np.asarray(car.motorEncoder).reshape(-1)[0])
+        self.gyroscope = _vector3(car.gyroscope)
+        self.accelerometer = _vector3(car.accelerometer)
+        self.motorCurrent = _first_float(car.motorCurrent)
+        self.batteryVoltage = _first_float(car.batteryVoltage)
+
+    def write(self, throttle: float, steering: float,
+              LEDs: npt.ArrayLike | None = None) -> None:  # noqa: N803 (Quanser's name)
+        """Forward a command to pal's ``write()`` unchanged (pal clips it).
+
+        Parameters
+        ----------
+        throttle
+            PWM duty fraction [-].
+        steering
+            Steering angle [rad].
+        LEDs
+            LED values as pal takes them, or None.
+
+        Raises
+        ------
+        CarTerminatedError
+            After ``terminate()``.
+        ValueError
+            If throttle or steering is not finite (nothing is sent).
+        """
+        if self._terminated:
+            raise CarTerminatedError("PalQCar2.write() after terminate(): the card is closed")
+        u = _checks.finite("throttle", throttle)
+        delta = _checks.finite("steering", steering)
+        self._car.write(u, delta, LEDs)
+
+    def terminate(self) -> None:
+        """Forward to pal's ``terminate()`` (zero command, close the card) once. Idempotent."""
+        if self._terminated:
+            return
+        try:
+            self._car.terminate()
+        finally:
+            # Even if pal raised: its card is in an unknown state and must not be written again.
+            self._terminated = True
