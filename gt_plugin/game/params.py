@@ -70,17 +70,21 @@ class GameParams:
     dt_s: float = 0.1
     horizon_steps: int = 15
     theta_speed: float = 1.0
-    # Chosen by scripts/sweep_defaults.py (docs/parameters.md): of the 130 of 1,152 grid points that
-    # keep every reproducible Table I behaviour, this one has the most grid neighbours (8 of 11)
-    # that keep them too, i.e. it sits deepest inside the region rather than on its edge.
-    theta_effort: float = 0.5
+    # Chosen so that one parameter set serves both tables (docs/parameters.md):
+    # scripts/sweep_defaults.py finds the 130 of 1,152 grid points that keep every reproducible
+    # Table I behaviour on the ideal stage; scripts/sweep_hil.py runs the hil stage on them, keeps
+    # those whose leader-leader case 3A collides with sensing errors and never without them (the
+    # paper's explanation of its hardware collision), and this point matches the paper in the most
+    # Table II trials; 5 of its 11 grid neighbours keep Table I as well.
+    theta_effort: float = 1.0
     theta_collision: float = 5.0
-    beta: float = 10.0
+    beta: float = 20.0
     d_safe_m: float = 0.4
-    # 0.4 m/s: the paper's constant-speed obstacle speed and the 1B ego's average speed (0.400 m/s).
-    v_desired_mps: float = 0.4
-    # Five actions: the only set size for which the sweep found every Table I behaviour at once.
-    actions_mps2: tuple[float, ...] = (-1.0, -0.5, 0.0, 0.5, 1.0)
+    # 0.3 m/s: the sweep's choice; at 0.4 m/s (the paper's obstacle speed) no point kept both the
+    # Table I behaviours and a 3A collision caused by estimation error on the hil stage.
+    v_desired_mps: float = 0.3
+    # Nine actions, -1 to 1 m/s^2 in steps of 0.25.
+    actions_mps2: tuple[float, ...] = (-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0)
     crossing_angle_rad: float = math.pi / 2
 
     def __post_init__(self) -> None:

@@ -164,7 +164,8 @@ def run_case_in_sumo(case: CaseSpec, folder: Path, seed: int = 0,
     min_sep = math.inf
     collision_t = math.nan
     sumo_binary_env()
-    world = SumoWorld(cfg, ["--seed", str(seed), "--collision.check-junctions", "true"])
+    world = SumoWorld(cfg, ["--seed", str(seed), "--collision.check-junctions", "true",
+                                  "--no-warnings", "true"])
 
     def on_step(t: float, obs: Mapping[str, VehicleObservation]) -> None:
         nonlocal min_sep, collision_t

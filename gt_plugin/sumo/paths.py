@@ -7,6 +7,7 @@ so that a vehicle's place on its path is ``offset[lane] + lanePosition``.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -58,6 +59,15 @@ class Path:
     @cached_property
     def _offset_map(self) -> dict[str, float]:
         return dict(self.offsets)
+
+    def pose_at(self, s_m: float) -> tuple[float, float, float]:
+        """(x, y, heading [rad]) of the point at arc length ``s_m`` (extrapolated past the ends)."""
+        k = bisect.bisect_right(self.s, s_m) - 1
+        k = min(max(k, 0), len(self.s) - 2)
+        (x0, y0), (x1, y1) = self.points[k], self.points[k + 1]
+        span = self.s[k + 1] - self.s[k]
+        f = (s_m - self.s[k]) / span if span > 0 else 0.0
+        return x0 + f * (x1 - x0), y0 + f * (y1 - y0), math.atan2(y1 - y0, x1 - x0)
 
 
 @dataclass(frozen=True)

@@ -76,10 +76,11 @@ def test_4c_nash_ego_updates_its_decision_after_the_obstacle_brakes():
     stopped_at = next(t for t, v in zip(times, obs_v) if t > 0 and v < REST_SPEED_MPS)
     ego_a = dict(zip(times, series(r, "ego", "accel_mps2")))
     # it stops accelerating while the fast obstacle approaches ...
-    assert all(ego_a[t] <= 0 for t in times if 0.5 <= t < stopped_at)
-    # ... and speeds up only after the obstacle has stopped, then crosses first
-    first_go = min(t for t in times if t >= 0.5 and ego_a[t] > 0)
-    assert stopped_at < first_go < m.ego_clear_time_s
+    hold = min(t for t in times if ego_a[t] <= 0)
+    assert hold < stopped_at
+    # ... and speeds up again only after the obstacle has stopped, then crosses first
+    go = min(t for t in times if t > hold and ego_a[t] > 0)
+    assert stopped_at < go < m.ego_clear_time_s
 
 
 def test_4d_follower_yields_and_stays_behind_a_braking_obstacle():

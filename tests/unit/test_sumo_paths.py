@@ -1,0 +1,68 @@
+"""Path building and conflict finding on hand-made lane data (no SUMO)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from gt_plugin.sumo.paths import PathError, build_path, find_conflict
+
+
+class Lanes:
+    """A 4-way crossing like the shipped one: approach lanes, straight internal lanes, exits."""
+
+    def __init__(self) -> None:
+        self.shape = {
+            "W_in": [(-50.0, -1.6), (-4.2, -1.6)], ":c_we": [(-4.2, -1.6), (4.2, -1.6)],
+            "E_out": [(4.2, -1.6), (50.0, -1.6)],
+            "S_in": [(1.6, -50.0), (1.6, -4.2)], ":c_sn": [(1.6, -4.2), (1.6, 4.2)],
+            "N_out": [(1.6, 4.2), (1.6, 50.0)],
+            ":c_sw": [(1.6, -4.2), (1.0, -2.0), (-4.2, 1.6)], "W_out": [(-4.2, 1.6), (-50.0, 1.6)],
+        }
+        self.links = {"W_in": [("E_out", ":c_we")], "S_in": [("N_out", ":c_sn"), ("W_out", ":c_sw")],
+                      ":c_we": [("E_out", "")], ":c_sn": [("N_out", "")], ":c_sw": [("W_out", "")]}
+
+    def lane_shape(self, lane):
+        return self.shape[lane]
+
+    def lane_length(self, lane):
+        pts = self.shape[lane]
+        return sum(math.dist(a, b) for a, b in zip(pts, pts[1:]))
+
+    def lane_edge(self, lane):
+        return lane
+
+    def lane_links(self, lane):
+        return self.links.get(lane, [])
+
+
+def test_path_follows_links_through_internal_lanes():
+    p = build_path(Lanes(), "W_in", ["W_in", "E_out"])
+    assert p.lanes == ("W_in", ":c_we", "E_out")
+    assert p.offset_of(":c_we") == pytest.approx(45.8)
+    assert p.pose_at(45.8 + 5.8)[:2] == pytest.approx((1.6, -1.6))
+    assert p.pose_at(10.0)[2] == pytest.approx(0.0)
+
+
+def test_crossing_conflict_arc_lengths_and_angle():
+    lanes = Lanes()
+    a = build_path(lanes, "W_in", ["W_in", "E_out"])
+    b = build_path(lanes, "S_in", ["S_in", "N_out"])
+    c = find_conflict(a, b)
+    assert c is not None
+    assert c.point == pytest.approx((1.6, -1.6))
+    assert c.s_a == pytest.approx(45.8 + 5.8) and c.s_b == pytest.approx(45.8 + 2.6)
+    assert c.angle_rad == pytest.approx(math.pi / 2)
+
+
+def test_diverging_paths_from_one_lane_are_not_a_conflict():
+    lanes = Lanes()
+    straight = build_path(lanes, "S_in", ["S_in", "N_out"])
+    turn = build_path(lanes, "S_in", ["S_in", "W_out"])
+    assert find_conflict(straight, turn) is None
+
+
+def test_unconnected_route_is_a_path_error():
+    with pytest.raises(PathError, match="no connection"):
+        build_path(Lanes(), "W_in", ["W_in", "N_out"])
