@@ -9,7 +9,7 @@ Reads batch result files (and optionally the trace folders the batch wrote) and 
   vehicles, from a representative trial (the first whose outcome is the case's most common one);
 - a stage comparison of the hardware cases: the outcome shares on each stage side by side.
 
-It reads files only (pandas, matplotlib); it imports nothing of the simulator.
+It reads files only (pandas, matplotlib); of the project it imports only the column lists.
 """
 
 from __future__ import annotations
@@ -21,15 +21,10 @@ from typing import Sequence
 
 import pandas as pd
 
+from gt_plugin.trace import RESULT_COLUMNS, TRACE_COLUMNS  # column lists only
+
 __all__ = ["main", "load_results", "NotAResultsFile"]
 
-RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_role",
-                  "obstacle_controller", "obstacle_role", "min_distance_m", "ego_avg_speed_mps",
-                  "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
-                  "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
-                  "obstacle_clear_time_s", "error")
-TRACE_COLUMNS = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
-                 "decision_us")
 PAPER = Path(__file__).resolve().parent / "paper"
 HARDWARE_ONLY_IDS = {"3A", "3B", "4E"}  # case ids that exist in Table II only
 STAGE_ORDER = ("ideal", "sumo", "hil")

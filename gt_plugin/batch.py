@@ -30,15 +30,10 @@ import numpy as np
 from gt_plugin.game import warm_up
 from gt_plugin.ideal import PairResult, simulate_pair
 from gt_plugin.scenario import CaseSpec, ScenarioError, build_controller, load_cases
-from gt_plugin.trace import TRACE_COLUMNS
+from gt_plugin.trace import RESULT_COLUMNS, TRACE_COLUMNS
 
 __all__ = ["RESULT_COLUMNS", "STAGES", "TrialTask", "trial_seed", "run_trial", "main"]
 
-RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_role",
-                  "obstacle_controller", "obstacle_role", "min_distance_m", "ego_avg_speed_mps",
-                  "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
-                  "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
-                  "obstacle_clear_time_s", "error")
 TIMING_COLUMNS = ("decision_mean_us", "decision_p95_us", "decision_wcet_us")
 STAGES = ("ideal", "sumo", "hil")
 LATENCY_SKIP_S = 2.0  # the paper drops the first 2 s of each trace from its timing figures

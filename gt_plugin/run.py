@@ -15,15 +15,12 @@ from typing import IO, Sequence
 
 from gt_plugin.game import GameParams
 from gt_plugin.sumo.config import SumoConfigError, read_config
-from gt_plugin.sumo.loop import (SUMMARY_COLUMNS, LoopOptions, TraceRecord, VehicleSummary,
-                                 run_loop)
+from gt_plugin.sumo.loop import SUMMARY_COLUMNS, LoopOptions, VehicleSummary, run_loop
+from gt_plugin.trace import TRACE_COLUMNS, TraceRow
 from gt_plugin.sumo.paths import PathError
 from gt_plugin.sumo.specs import SpecError, scan_route_files
 
-__all__ = ["main", "TRACE_HEADER"]
-
-TRACE_HEADER = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
-                "decision_us")
+__all__ = ["main", "split_sumo_args"]
 
 
 class UserError(Exception):
@@ -54,13 +51,18 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def split_sumo_args(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
+    """(our arguments, SUMO's): everything after the first ``--`` goes to SUMO unchanged."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if "--" in args:
+        k = args.index("--")
+        return args[:k], args[k + 1:]
+    return args, []
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
-    args_in = list(sys.argv[1:] if argv is None else argv)
-    extra: list[str] = []
-    if "--" in args_in:
-        k = args_in.index("--")
-        args_in, extra = args_in[:k], args_in[k + 1:]
+    args_in, extra = split_sumo_args(argv)
     args = _parser().parse_args(args_in)
     try:
         return _run(args, extra)
@@ -106,7 +108,7 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         if args.trace:
             trace_f = open(args.trace, "w", newline="", encoding="utf-8")
             trace_w = csv.writer(trace_f)
-            trace_w.writerow(TRACE_HEADER)
+            trace_w.writerow(TRACE_COLUMNS)
         out_w = None
         if args.output:
             new = not args.output.exists() or args.output.stat().st_size == 0
@@ -115,7 +117,7 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
             if new:
                 out_w.writerow(SUMMARY_COLUMNS)
 
-        def on_trace(r: TraceRecord) -> None:
+        def on_trace(r: TraceRow) -> None:
             assert trace_w is not None
             trace_w.writerow([_fmt(r.time_s), r.vehicle, _fmt(r.controlled), _fmt(r.distance_m),
                               _fmt(r.speed_mps), _fmt(r.accel_mps2), _fmt(r.decision_us)])

@@ -48,9 +48,6 @@ from hil_bridge.watchdog import (Fault, WatchdogParams, check_age, check_deadlin
 
 __all__ = ["HilParams", "CarSummary", "HilRun", "run_hil"]
 
-_MIN_ANGLE = 0.01
-
-
 @dataclass(frozen=True)
 class HilParams:
     """Everything of the physical-style loop but the game (which comes from ``gt.*``).
@@ -164,14 +161,6 @@ class _Car:
         if self.counts0 is None:
             self.counts0 = counts
         return (counts - self.counts0) * METRES_PER_ENCODER_COUNT, max(float(self.qcar.motorTach), 0.0)
-
-    def controller(self, angle_rad: float) -> Controller:
-        angle = round(min(max(angle_rad, _MIN_ANGLE), math.pi - _MIN_ANGLE), 6)
-        c = self.controllers.get(angle)
-        if c is None:
-            c = self.spec.build(self.spec.params.with_overrides(crossing_angle_rad=angle))
-            self.controllers[angle] = c
-        return c
 
 
 @dataclass
@@ -403,7 +392,7 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
                 d_other = c.s_b - (s0 + scale.to_sumo_m(msg.position_m))
                 if d_me < -(car.length_m + width) / 2 or d_other < -(length + car.width_m) / 2:
                     continue
-                a = car.controller(c.angle_rad).decide(
+                a = car.spec.controller_at(c.angle_rad, car.controllers).decide(
                     VehicleState(scale.to_qcar_m(d_me), v_m),
                     VehicleState(scale.to_qcar_m(d_other), msg.speed_mps))
                 accel = min(accel, a)

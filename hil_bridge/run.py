@@ -20,6 +20,7 @@ from typing import Sequence
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.specs import SpecError, scan_route_files
 from gt_plugin.game import GameParams
+from gt_plugin.run import split_sumo_args
 from hil_bridge.loop import HilParams, HilRun, run_hil
 from hil_bridge.pal_adapter import PalQCar2, QCarUnavailableError
 from hil_bridge.plant import SimulatedQCar2
@@ -53,11 +54,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
-    args_in = list(sys.argv[1:] if argv is None else argv)
-    extra: list[str] = []
-    if "--" in args_in:
-        k = args_in.index("--")
-        args_in, extra = args_in[:k], args_in[k + 1:]
+    args_in, extra = split_sumo_args(argv)
     args = _parser().parse_args(args_in)
     try:
         run = _run(args, extra)

@@ -6,7 +6,6 @@ throttle (``PID(Kp=0.1, Ki=1, uLimits=(-0.3, 0.3))``); the defaults are theirs.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 __all__ = ["PIGains", "SpeedPI"]

@@ -51,7 +51,8 @@ def main() -> int:
              if c.id in ("3A", "1A")]
     default_ms = HilParams().link.latency_s * 1000
     settings = [(f"noise x{n:g}, latency {default_ms:g} ms", n, None) for n in NOISE]
-    settings += [(f"noise x1, latency {ms:g} ms", 1.0, ms) for ms in LATENCY_MS]
+    settings += [(f"noise x1, latency {ms:g} ms", 1.0, ms) for ms in LATENCY_MS
+                 if ms != default_ms]  # the default setting is already in the noise sweep
     jobs = [(label, c, s, n, ms) for label, n, ms in settings for c in cases
             for s in range(args.trials)]
     with ProcessPoolExecutor(args.workers) as ex:

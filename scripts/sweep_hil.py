@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sweep_defaults import GRID, IMPOSSIBLE, _key, _work, neighbours  # noqa: E402
 
-from gt_plugin.scenario import CaseSpec, load_cases  # noqa: E402
+from gt_plugin.scenario import load_cases  # noqa: E402
 from hil_bridge.cases import run_case_on_hil  # noqa: E402
 from hil_bridge.loop import HilParams  # noqa: E402
 

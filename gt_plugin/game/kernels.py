@@ -125,6 +125,7 @@ def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.nda
     best_jl = math.inf
     best_l = n
     best_f = n
+    best_f_prev = n
     for ii in range(n):
         a = order_l[ii]
         if own_l[a] > best_jl:
@@ -133,10 +134,21 @@ def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.nda
         br_jf = math.inf
         br_jl = math.inf
         br = n
+        # Warm start: the previous leader action's best response is usually close to this one's,
+        # so evaluating it first gives a tight bound early. Exactness is unaffected: the scan below
+        # still visits every candidate whose lower bound does not exceed the best found.
+        warm = best_f_prev
+        if warm < n:
+            coll = _collision_bounded(tr_l[a], tr_f[warm], horizon, p, own_f[warm], math.inf)
+            br_jf = own_f[warm] + th_c * coll
+            br_jl = own_l[a] + th_c * coll
+            br = warm
         for jj in range(n):
             b = order_f[jj]
             if own_f[b] > br_jf:
                 break
+            if b == warm:
+                continue
             coll = _collision_bounded(tr_l[a], tr_f[b], horizon, p, own_f[b], br_jf)
             if coll == math.inf:
                 continue
@@ -146,6 +158,7 @@ def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.nda
                 br_jf = jf
                 br_jl = jl
                 br = b
+        best_f_prev = br
         if br_jl < best_jl or (br_jl == best_jl and a < best_l):
             best_jl = br_jl
             best_l = a

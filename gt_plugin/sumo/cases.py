@@ -18,12 +18,12 @@ from gt_plugin.geometry import Body, footprints_overlap
 from gt_plugin.ideal import PairResult
 from gt_plugin.metrics import pair_metrics
 from gt_plugin.scenario import CaseSpec, VehicleSpec
-from gt_plugin.sumo.loop import LoopOptions, TraceRecord, run_loop
+from gt_plugin.sumo.loop import LoopOptions, run_loop
+from gt_plugin.trace import TraceRow
 from gt_plugin.sumo.netgeom import NetLanes, place_pair
 from gt_plugin.sumo.paths import Path as LanePath
 from gt_plugin.sumo.paths import PathError, build_path
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation, sumo_binary_env
-from gt_plugin.trace import TraceRow
 
 __all__ = ["SumoCaseSetup", "SHIPPED_NET", "write_case_files", "run_case_in_sumo"]
 
@@ -187,7 +187,7 @@ def run_case_in_sumo(case: CaseSpec, folder: Path, seed: int = 0,
             if math.isnan(collision_t) and (hit or world.collisions()):
                 collision_t = t
 
-    def on_trace(r: TraceRecord) -> None:
+    def on_trace(r: TraceRow) -> None:
         if r.controlled:
             decided[(r.time_s, r.vehicle)] = (r.accel_mps2, r.decision_us)
 

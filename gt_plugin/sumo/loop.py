@@ -30,13 +30,13 @@ from gt_plugin.metrics import summarise_latency
 from gt_plugin.sumo.paths import Conflict, Path, PathError, build_path, find_conflict
 from gt_plugin.sumo.specs import GameSpec, SpecError, parse_spec
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation
+from gt_plugin.trace import TraceRow
 
-__all__ = ["LoopOptions", "VehicleSummary", "TraceRecord", "run_loop", "SUMMARY_COLUMNS"]
+__all__ = ["LoopOptions", "VehicleSummary", "run_loop", "SUMMARY_COLUMNS"]
 
 SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
                    "collision", "crossed_first", "clear_time_s", "sim_end_s")
-_MIN_ANGLE = 0.01  # [rad] keeps merges (near-parallel paths) inside GameParams' open range
 # States enter the controller rounded to 1 nm (1 nm/s): lane arithmetic leaves residues of ~1e-14 m
 # (95.8 + 5.8 - 91.6 != 10 exactly) that are not physical but would break the model's exact ties,
 # such as the symmetric deadlock of the paper's case 1A. 1 nm is far below any sensor's resolution.
@@ -61,19 +61,6 @@ class LoopOptions:
     scale: float = 10.0
     params: GameParams = field(default_factory=GameParams)
     end_s: float | None = None
-
-
-@dataclass(frozen=True)
-class TraceRecord:
-    """One vehicle at one step (controller scale)."""
-
-    time_s: float
-    vehicle: str
-    controlled: bool
-    distance_m: float
-    speed_mps: float
-    accel_mps2: float
-    decision_us: float
 
 
 @dataclass(frozen=True)
@@ -112,7 +99,7 @@ class _Record:
 
 
 def run_loop(world: SumoWorld, options: LoopOptions,
-             on_trace: Callable[[TraceRecord], None] | None = None,
+             on_trace: Callable[[TraceRow], None] | None = None,
              on_done: Callable[[VehicleSummary], None] | None = None,
              clock_ns: Callable[[], int] = time.perf_counter_ns,
              on_step: Callable[[float, Mapping[str, VehicleObservation]], None] | None = None,
@@ -191,7 +178,7 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         if on_trace:
             for vid, o in obs.items():
                 if vid not in records:
-                    on_trace(TraceRecord(t, vid, False, bg_dist.get(vid, math.nan),
+                    on_trace(TraceRow(t, vid, False, bg_dist.get(vid, math.nan),
                                          o.speed_mps / scale, o.accel_mps2 / scale, math.nan))
         world.step()
     for vid in list(records):
@@ -215,7 +202,7 @@ def _register(world: SumoWorld, vid: str, base: GameParams, dt: float,
 def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObservation],
              poses: dict[str, tuple[tuple[float, float, float], Body]], paths: dict[str, Path], conflicts: dict[tuple[int, int], Conflict | None],
              scale: float, dt: float, t: float, clock_ns: Callable[[], int],
-             on_trace: Callable[[TraceRecord], None] | None, bg_dist: dict[str, float],
+             on_trace: Callable[[TraceRow], None] | None, bg_dist: dict[str, float],
              game_ids: Collection[str]) -> None:
     me = obs[gid]
     my_path = paths[gid]
@@ -251,7 +238,7 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
         if cleared:
             continue  # one of them has cleared this conflict point: no game
         rec.min_dist_m = min(rec.min_dist_m, math.hypot(cx - ox, cy - oy) / scale)
-        ctrl = _controller_for(rec, c.angle_rad)
+        ctrl = rec.spec.controller_at(c.angle_rad, rec.controllers)
         t0 = clock_ns()
         a = ctrl.decide(VehicleState(round(d_me / scale, _RESOLUTION_DIGITS), ego.speed_mps),
                         VehicleState(round(d_other / scale, _RESOLUTION_DIGITS),
@@ -276,18 +263,9 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
     rec.speed_sum += me.speed_mps / scale
     rec.steps += 1
     if on_trace:
-        on_trace(TraceRecord(t, gid, True, nearest if nearest < math.inf else math.nan,
+        on_trace(TraceRow(t, gid, True, nearest if nearest < math.inf else math.nan,
                              me.speed_mps / scale, (v_new - me.speed_mps) / dt / scale,
                              decision_us))
-
-
-def _controller_for(rec: _Record, angle_rad: float) -> Controller:
-    angle = round(min(max(angle_rad, _MIN_ANGLE), math.pi - _MIN_ANGLE), 6)
-    ctrl = rec.controllers.get(angle)
-    if ctrl is None:
-        ctrl = rec.spec.build(rec.spec.params.with_overrides(crossing_angle_rad=angle))
-        rec.controllers[angle] = ctrl
-    return ctrl
 
 
 def _centre_s(path: Path, o: VehicleObservation) -> float:

@@ -21,6 +21,7 @@ __all__ = ["SpecError", "GameSpec", "GAME_CONTROLLERS", "parse_spec", "scan_rout
 
 GAME_CONTROLLERS = ("nash", "stackelberg")
 _MEASURED = {"crossing_angle_rad"}
+_MIN_ANGLE_RAD = 0.01
 _META = {"controller", "role"}
 
 
@@ -42,6 +43,19 @@ class GameSpec:
         if self.controller == "nash":
             return NashController(p)
         return StackelbergController(p, is_leader=self.role == "leader")
+
+    def controller_at(self, angle_rad: float, cache: dict[float, Controller]) -> Controller:
+        """The controller for a pair whose paths cross at ``angle_rad``, memoised in ``cache``.
+
+        The angle is kept inside GameParams' open range (merges are near-parallel) and rounded to a
+        microradian so that one controller serves every step of a pair.
+        """
+        angle = round(min(max(angle_rad, _MIN_ANGLE_RAD), math.pi - _MIN_ANGLE_RAD), 6)
+        ctrl = cache.get(angle)
+        if ctrl is None:
+            ctrl = self.build(self.params.with_overrides(crossing_angle_rad=angle))
+            cache[angle] = ctrl
+        return ctrl
 
 
 def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpec | None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.integration.helpers import (GAME_TYPE, SHIPPED_NET, game_vehicle, run_cli,
+from tests.integration.helpers import (SHIPPED_NET, game_vehicle, run_cli,
                                        write_case)
 
 

@@ -5,10 +5,8 @@ from __future__ import annotations
 import math
 import sys
 import types
-from dataclasses import replace
 from pathlib import Path
 
-import pytest
 
 from gt_plugin.controllers import NashController
 from gt_plugin.scenario import load_cases

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import csv
 
-from gt_plugin.sumo.loop import LoopOptions, TraceRecord, run_loop
+from gt_plugin.sumo.loop import LoopOptions, run_loop
+from gt_plugin.trace import TraceRow
 from gt_plugin.sumo.netgeom import NetLanes, place_pair
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 from tests.integration.helpers import (CONSTANT_TYPE, GAME_TYPE, SHIPPED_CFG, SHIPPED_NET,
@@ -43,7 +44,7 @@ def test_partner_removed_mid_game_is_handled(tmp_path):
 
     removed = []
 
-    def on_trace(rec: TraceRecord) -> None:
+    def on_trace(rec: TraceRow) -> None:
         if rec.vehicle == "other" and rec.time_s >= 3.0 and not removed:
             libsumo.vehicle.remove("other")
             removed.append(rec.time_s)
