@@ -91,9 +91,7 @@ def run_trial(task: TrialTask) -> dict[str, str]:
     try:
         result = _run_stage(task)
     except Exception as exc:  # a failing trial must not stop the batch
-        row.update({k: "" for k in RESULT_COLUMNS if k not in row})
-        row["error"] = " ".join(f"{type(exc).__name__}: {exc}".split())
-        return row
+        return error_row(task, exc)
     m = result.metrics
     lat = m.ego_latency
     row.update({
@@ -112,6 +110,20 @@ def run_trial(task: TrialTask) -> dict[str, str]:
     if task.traces_dir:
         _write_trace(Path(task.traces_dir) / task.scenario_stem
                      / trace_name(c.id, task.stage, task.trial), result, task.timing)
+    return row
+
+
+def error_row(task: TrialTask, exc: BaseException) -> dict[str, str]:
+    """The row of a trial that raised (in its worker, or by killing the worker)."""
+    c = task.case
+    row = {k: "" for k in RESULT_COLUMNS}
+    row.update({
+        "scenario": c.id, "stage": task.stage, "trial": str(task.trial), "seed": str(task.seed),
+        "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
+        "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
+        "expected_outcome": c.expected_outcome,
+        "error": " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__,
+    })
     return row
 
 
@@ -162,7 +174,11 @@ def _local(tasks: list[TrialTask], workers: int) -> Iterator[tuple[int, dict[str
     with ProcessPoolExecutor(max_workers=workers) as ex:
         futures: dict[Future, int] = {ex.submit(run_trial, t): i for i, t in enumerate(tasks)}
         for f in as_completed(futures):
-            yield futures[f], f.result()
+            i = futures[f]
+            try:
+                yield i, f.result()
+            except Exception as exc:  # the worker itself died (e.g. a native crash)
+                yield i, error_row(tasks[i], exc)
 
 
 def _dask(tasks: list[TrialTask], address: str) -> Iterator[tuple[int, dict[str, str]]]:
@@ -179,7 +195,11 @@ def _dask(tasks: list[TrialTask], address: str) -> Iterator[tuple[int, dict[str,
         futures = client.map(run_trial, tasks, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
         for f in dask_completed(futures):
-            yield index[f.key], f.result()
+            i = index[f.key]
+            try:
+                yield i, f.result()
+            except Exception as exc:  # a lost worker
+                yield i, error_row(tasks[i], exc)
     finally:
         client.close()
 
@@ -220,10 +240,14 @@ def _clock(s: float) -> str:
     return f"{m}:{sec:02d}"
 
 
-def _existing(path: Path) -> set[tuple[str, str, str]]:
-    """Keys of the rows already in a results file; drops a half-written last line."""
+def _existing(path: Path, batch_seed: int) -> tuple[set[tuple[str, str, str]], int]:
+    """Keys of the rows already in a results file, and how many are errors.
+
+    Drops a half-written last line. Refuses a file written with another ``--seed``: appending to
+    it would mix two seed sequences in one file.
+    """
     if not path.exists() or path.stat().st_size == 0:
-        return set()
+        return set(), 0
     data = path.read_bytes()
     if not data.endswith(b"\n"):
         cut = data.rfind(b"\n") + 1
@@ -234,7 +258,16 @@ def _existing(path: Path) -> set[tuple[str, str, str]]:
         if tuple(reader.fieldnames or ()) != RESULT_COLUMNS:
             raise UsageError(f"{path}: not a results file of this tool (its header differs); "
                              "cannot --resume into it")
-        return {(r["scenario"], r["stage"], r["trial"]) for r in reader}
+        keys: set[tuple[str, str, str]] = set()
+        errors = 0
+        for r in reader:
+            if r["seed"] != str(trial_seed(batch_seed, int(r["trial"]))):
+                raise UsageError(f"{path}: its row {r['scenario']}/{r['trial']} has seed "
+                                 f"{r['seed']}, not that of --seed {batch_seed}; resume with the "
+                                 "batch's own --seed")
+            keys.add((r["scenario"], r["stage"], r["trial"]))
+            errors += bool(r["error"])
+        return keys, errors
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -282,7 +315,7 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
             raise UsageError(f"--only: no case {', '.join(unknown)} in {args.scenarios} "
                              f"(it has {', '.join(sorted(known))})")
         cases = [c for c in cases if c.id in wanted]
-    done = _existing(args.output) if args.resume else set()
+    done, failed_before = _existing(args.output, args.seed) if args.resume else (set(), 0)
     tasks = [TrialTask(c, args.stage, k, trial_seed(args.seed, k),
                        str(args.traces) if args.traces else None, not args.no_timing,
                        args.scenarios.stem)
@@ -307,7 +340,7 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
     else:
         source = lambda: _local(tasks, args.workers)  # noqa: E731
     progress = _Progress(len(tasks), len(cases), progress_stream)
-    failed = 0
+    failed = failed_before  # error rows kept from before a resume still make the batch fail
     try:
         for row in _ordered(source(), len(tasks)):
             writer.writerow(row)
@@ -319,7 +352,7 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
         if out is not sys.stdout:
             out.close()
     if failed:
-        print(f"{failed} of {len(tasks)} trials failed (see the error column)", file=sys.stderr)
+        print(f"{failed} trial(s) failed (see the error column)", file=sys.stderr)
         return 1
     return 0
 

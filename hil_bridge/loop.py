@@ -34,7 +34,7 @@ import numpy as np
 from gt_plugin.controllers import Controller
 from gt_plugin.game import GameParams, VehicleState, free_action, warm_up
 from gt_plugin.metrics import LatencySummary, summarise_latency
-from gt_plugin.sumo.paths import Conflict, Path, build_path, find_conflict
+from gt_plugin.sumo.paths import ConflictCache, Path, PathError, build_path
 from gt_plugin.sumo.specs import GameSpec, SpecError, parse_spec
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation
 from hil_bridge.constants import METRES_PER_ENCODER_COUNT
@@ -72,6 +72,14 @@ class HilParams:
         SUMO metres per QCar metre.
     realtime
         Pace ticks by the wall clock (for a real car) and enforce the deadline.
+    speed_reference
+        How the chosen acceleration becomes the PI loop's speed reference. ``one_step`` (default):
+        the model's next speed ``max(v_est + u dt, 0)`` (dt = the game's 0.1 s), recomputed from
+        the estimate every tick, what a direct port of the controller's own model does. The PI
+        error is then always ``u dt``, so the throttle integrates the acceleration: measured, the
+        car realises about 45% of a held acceleration, a lag that adds to the drivetrain's.
+        ``integrated``: a reference advanced by ``u`` every tick, which the PI tracks more
+        tightly; with it the noise-free 3A collides through lag alone (docs/hil.md).
     """
 
     control_hz: float = 100.0
@@ -85,6 +93,13 @@ class HilParams:
     scale: ScaleMap = field(default_factory=ScaleMap)
     realtime: bool = False
     speed_reference: str = "one_step"
+
+    def __post_init__(self) -> None:
+        if self.speed_reference not in ("one_step", "integrated"):
+            raise ValueError(f"speed_reference must be 'one_step' or 'integrated', got "
+                             f"{self.speed_reference!r}")
+        if not (math.isfinite(self.control_hz) and self.control_hz > 0):
+            raise ValueError(f"control_hz must be a finite number > 0, got {self.control_hz!r}")
 
     @property
     def period_s(self) -> float:
@@ -165,9 +180,9 @@ class _Car:
 
 @dataclass
 class _Background:
-    """A SUMO-driven vehicle as the cars sense it."""
+    """A SUMO-driven vehicle as the cars sense it (``path`` None: a route we cannot follow)."""
 
-    path: Path
+    path: Path | None
     s0_sumo: float
     length_m: float
     width_m: float
@@ -221,7 +236,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
     rng_master = np.random.default_rng(seeds)
     cars: dict[str, _Car] = {}
     background: dict[str, _Background] = {}
-    conflicts: dict[tuple[int, int], Conflict | None] = {}
+    conflicts = ConflictCache()
     jitter: list[float] = []
     finished: list[CarSummary] = []
     warm_up(base)
@@ -249,15 +264,20 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
             obs = world.observe_all(present)
             for vid in [v for v in cars if v not in obs]:
                 close_car(vid)
+                conflicts.forget(vid)
             for vid in [v for v in background if v not in obs]:
                 del background[vid]
+                conflicts.forget(vid)
             for vid in present:
                 if vid not in cars and vid not in background:
                     _register(world, vid, obs[vid], base, params, rng_master, make, cars,
                               background)
             for vid, b in background.items():
                 o = obs[vid]
-                b.s_sumo = _centre_s(b.path, o)
+                if b.path is None or b.path.offset_of(o.lane_id) is None:
+                    _rebuild_background(world, vid, o, b)  # e.g. after a lane change
+                if b.path is not None:
+                    b.s_sumo = _centre_s(b.path, o)
                 b.v_sumo = o.speed_mps
                 b.t_obs = t_step
             for car in cars.values():
@@ -299,12 +319,29 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
     return HilRun(tuple(finished), summarise_latency(jitter))
 
 
+def _rebuild_background(world: SumoWorld, vid: str, o: VehicleObservation,
+                        b: _Background) -> None:
+    """A new path for a background vehicle, its progress carried over (None if unfollowable)."""
+    progress = b.s_sumo - b.s0_sumo
+    try:
+        b.path = build_path(world, o.lane_id, world.route_ahead(vid))
+    except PathError:
+        b.path = None
+        return
+    b.s0_sumo = _centre_s(b.path, o) - progress
+
+
 def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParams,
               params: HilParams, rng: np.random.Generator, make: Callable[[str, int], QCar2],
               cars: dict[str, _Car], background: dict[str, _Background]) -> None:
-    path = build_path(world, o.lane_id, world.route_ahead(vid))
-    s0 = _centre_s(path, o)
     spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", base)
+    try:
+        path: Path | None = build_path(world, o.lane_id, world.route_ahead(vid))
+    except PathError:
+        if spec is not None:
+            raise  # a game car must be able to follow its route
+        path = None
+    s0 = _centre_s(path, o) if path is not None else 0.0
     if spec is None:
         background[vid] = _Background(path, s0, o.length_m, o.width_m,
                                       DelayedLink(params.link,
@@ -344,12 +381,13 @@ def _sample(cars: dict[str, _Car], background: dict[str, _Background], t: float,
         out[vid] = (c.path, c.s0_sumo + scale.to_sumo_m(c.progress_true_m()),
                     scale.to_sumo_mps(c.speed_true_mps()), True)
     for vid, b in background.items():
-        out[vid] = (b.path, b.s_sumo + b.v_sumo * (t - b.t_obs), b.v_sumo, False)
+        if b.path is not None:
+            out[vid] = (b.path, b.s_sumo + b.v_sumo * (t - b.t_obs), b.v_sumo, False)
     return out
 
 
 def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Background],
-          conflicts: dict[tuple[int, int], Conflict | None], params: HilParams,
+          conflicts: ConflictCache, params: HilParams,
           clock_ns: Callable[[], int], base: GameParams) -> None:
     scale = params.scale
     wd = params.watchdog
@@ -365,24 +403,22 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
     compute_ns = 0
     waiting = False
     if not fault:
-        others: list[tuple[Path, float, StateMessage | None, float, float]] = []
+        others: list[tuple[str, Path, float, StateMessage | None, float, float]] = []
         for oid, other in cars.items():
             if oid != car.vid:
-                others.append((other.path, other.s0_sumo, other.link.receive(t), other.length_m,
-                               other.width_m))
-        for b in background.values():
-            others.append((b.path, b.s0_sumo, b.link.receive(t), b.length_m, b.width_m))
+                others.append((oid, other.path, other.s0_sumo, other.link.receive(t),
+                               other.length_m, other.width_m))
+        for oid, b in background.items():
+            if b.path is not None:
+                others.append((oid, b.path, b.s0_sumo, b.link.receive(t), b.length_m, b.width_m))
         t0 = clock_ns()
         try:
-            for path, s0, msg, length, width in others:
-                key = (id(car.path), id(path))
-                if key not in conflicts:
-                    conflicts[key] = find_conflict(car.path, path)
-                c = conflicts[key]
+            for oid, path, s0, msg, length, width in others:
+                c = conflicts.get(car.vid, car.path, oid, path)
                 if c is None:
                     continue
                 if msg is None:
-                    waiting = True  # no word from it yet: hold still
+                    waiting = True  # no word from it yet: do not speed up (most cautious: hold)
                     continue
                 age_reason = check_age(t - msg.sent_s, wd)
                 if age_reason:
@@ -396,8 +432,10 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
                     VehicleState(scale.to_qcar_m(d_me), v_m),
                     VehicleState(scale.to_qcar_m(d_other), msg.speed_mps))
                 accel = min(accel, a)
+            if not fault and waiting:
+                accel = min(accel, 0.0)
             if not fault and accel == math.inf:
-                accel = 0.0 if waiting else free_action(VehicleState(0.0, v_m), car.spec.params)
+                accel = free_action(VehicleState(0.0, v_m), car.spec.params)
         except Exception as exc:  # the watchdog's job: a controller failure stops the car
             fault, kind = f"{type(exc).__name__}: {exc}", "controller_exception"
         compute_ns = clock_ns() - t0

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Sequence
 
 from gt_plugin.sumo.config import SumoConfigError, read_config
+from gt_plugin.sumo.paths import PathError
 from gt_plugin.sumo.specs import SpecError, scan_route_files
 from gt_plugin.game import GameParams
 from gt_plugin.run import split_sumo_args
@@ -58,7 +59,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(args_in)
     try:
         run = _run(args, extra)
-    except (UserError, SumoConfigError, SpecError, QCarUnavailableError) as exc:
+    except (UserError, SumoConfigError, SpecError, PathError, QCarUnavailableError) as exc:
         print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     _print(run, args.realtime)

@@ -1,11 +1,8 @@
 """Compiled (numba) kernels for the two games, exact and pruned.
 
-They compute every float in the same order as :mod:`gt_plugin.game.model` and break ties the same
-way. One deliberate difference: the collision penalty ``tanh(x) + 1`` is evaluated as the identical
-``2 / (1 + exp(-2x))``, which costs 6 ns instead of 15 ns and differs by an ulp or two; costs then
-agree with the reference to ~1e-15 relative, and an action differs only where the reference itself
-has a tie to that precision (the tests accept exactly that). Both forms are symmetric in the two
-players, so exact symmetric ties (the paper's 1A deadlock) stay exact.
+They compute every float in the same order as :mod:`gt_plugin.game.model`, with the same libm
+``tanh``, and break ties the same way, so they return the reference's actions and values bit for
+bit (the tests require exact equality).
 
 Pruning is exact. Every cost is ``own(u_i) [+ own(u_j)] + theta_collision * C`` with ``C >= 0``, and
 float addition of a non-negative number never decreases a sum, so ``own`` (and any partial sum of
@@ -14,7 +11,7 @@ when the bound is *strictly* above the best cost found, so every candidate that 
 evaluated and the index tie-break decides it.
 
 The kernels are compiled on first call and cached on disk (``cache=True``); nothing is compiled at
-import. ``p`` is ``GameParams.kernel_scalars``: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos.
+import. ``p`` is ``GameParams.kernel_scalars``: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos, far_sq.
 """
 
 from __future__ import annotations
@@ -26,7 +23,7 @@ from numba import njit
 
 __all__ = ["nash_kernel", "stackelberg_kernel", "free_kernel"]
 
-_DT, _TH_S, _TH_E, _TH_C, _BETA, _DSAFE, _VDES, _COS = range(8)
+_DT, _TH_S, _TH_E, _TH_C, _BETA, _DSAFE, _VDES, _COS, _FAR_SQ = range(9)
 
 
 @njit(cache=True, nogil=True)
@@ -62,13 +59,20 @@ def _collision_bounded(d1: np.ndarray, d2: np.ndarray, horizon: int, p: np.ndarr
     beta = p[_BETA]
     ds = p[_DSAFE]
     th_c = p[_TH_C]
+    far_sq = p[_FAR_SQ]
     total = 0.0
     for k in range(horizon):
         x1 = d1[k]
         x2 = d2[k]
         sq = x1 * x1 + x2 * x2 - 2.0 * c * (x1 * x2)  # symmetric in (x1, x2), as the reference
-        # tanh(x) + 1 == 2 / (1 + exp(-2x)): the same number to an ulp or two, 2.5x cheaper
-        total += 2.0 / (1.0 + math.exp(-2.0 * beta * (ds - math.sqrt(max(sq, 0.0)))))
+        if sq > far_sq:
+            # tanh(x) + 1 is exactly 0.0 below x = -22 (libm returns -1 there), and this far apart
+            # x < -23: the term adds nothing, bit for bit, so its tanh is not worth computing.
+            continue
+        # math.tanh, as the reference: numba calls the same libm, so costs agree bit for bit.
+        # (2/(1+exp(-2x)) is the same number to an ulp and 2.5x cheaper, but an ulp decides exact
+        # follower ties in Stackelberg games, and the leader's cost then jumps.)
+        total += math.tanh(beta * (ds - math.sqrt(max(sq, 0.0)))) + 1.0
         if base + th_c * total > bound:
             return math.inf
     return total

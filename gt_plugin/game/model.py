@@ -58,7 +58,8 @@ def speed_cost(traj: list[tuple[float, float]], params: GameParams) -> float:
     vd = params.v_desired_mps
     total = 0.0
     for _, v in traj:  # an explicit loop: sum() compensates rounding on Python >= 3.12
-        total += ((v - vd) / vd) ** 2
+        r = (v - vd) / vd
+        total += r * r  # not r ** 2: libm's pow can differ from the exact product by an ulp
     return total
 
 
@@ -66,7 +67,7 @@ def effort_cost(accel_mps2: float, params: GameParams) -> float:
     """Eq. (5): the candidate acceleration, held over the horizon, squared and summed."""
     total = 0.0
     for _ in range(params.horizon_steps):
-        total += accel_mps2 ** 2
+        total += accel_mps2 * accel_mps2
     return total
 
 

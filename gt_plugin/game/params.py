@@ -123,10 +123,12 @@ class GameParams:
     # directly, so it works on a frozen dataclass and can never go stale (fields are frozen).
     @cached_property
     def kernel_scalars(self) -> np.ndarray:
-        """Float64 vector the compiled kernels read: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos."""
+        """Float64 vector the compiled kernels read: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos,
+        and the squared separation beyond which the tanh argument is below -23 (``far_sq``)."""
+        far_m = self.d_safe_m + 23.0 / self.beta
         return np.array([self.dt_s, self.theta_speed, self.theta_effort, self.theta_collision,
                          self.beta, self.d_safe_m, self.v_desired_mps,
-                         math.cos(self.crossing_angle_rad)], dtype=np.float64)
+                         math.cos(self.crossing_angle_rad), far_m * far_m], dtype=np.float64)
 
     @cached_property
     def actions_array(self) -> np.ndarray:

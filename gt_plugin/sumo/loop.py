@@ -27,7 +27,7 @@ from gt_plugin.controllers import Controller
 from gt_plugin.game import GameParams, VehicleState, free_action, warm_up
 from gt_plugin.geometry import Body, footprints_overlap
 from gt_plugin.metrics import summarise_latency
-from gt_plugin.sumo.paths import Conflict, Path, PathError, build_path, find_conflict
+from gt_plugin.sumo.paths import ConflictCache, Path, PathError, build_path
 from gt_plugin.sumo.specs import GameSpec, SpecError, parse_spec
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation
 from gt_plugin.trace import TraceRow
@@ -94,7 +94,7 @@ class _Record:
     decision_us: list[float] = field(default_factory=list)
     collision: bool = False
     partner: str | None = None
-    conflict_s: float = math.inf  # where its path meets the partner's [m along its path]
+    conflict_at: tuple[str, float] | None = None  # (lane, position) where it meets the partner
     crossed: dict[str, float] = field(default_factory=dict)
 
 
@@ -135,8 +135,8 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         end_s = world.end_time_s()  # the configuration's <end>: libsumo itself steps past it
     warm_up(options.params)
     records: dict[str, _Record] = {}
-    paths: dict[str, Path] = {}
-    conflicts: dict[tuple[int, int], Conflict | None] = {}
+    paths: dict[str, Path | None] = {}  # None: a background vehicle whose route we cannot follow
+    conflicts = ConflictCache()
     summaries: list[VehicleSummary] = []
 
     def finish(vid: str, t: float) -> None:
@@ -152,6 +152,9 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         present_set = set(present)
         for vid in [v for v in records if v not in present_set]:
             finish(vid, t)  # arrived, removed or teleported away: its record is complete
+        for vid in [v for v in paths if v not in present_set]:
+            del paths[vid]
+            conflicts.forget(vid)
         for vid in world.departed_ids():
             if vid in present_set and vid not in records:
                 _register(world, vid, options.params, dt, records)
@@ -165,7 +168,12 @@ def run_loop(world: SumoWorld, options: LoopOptions,
         for vid, o in obs.items():
             p = paths.get(vid)
             if p is None or p.offset_of(o.lane_id) is None:
-                paths[vid] = build_path(world, o.lane_id, world.route_ahead(vid))
+                try:
+                    paths[vid] = build_path(world, o.lane_id, world.route_ahead(vid))
+                except PathError:
+                    if vid in records:
+                        raise  # a game vehicle must be able to follow its route
+                    paths[vid] = None  # SUMO drives it; it just cannot be a game partner now
         for collider, victim, _ in world.collisions():
             for v in (collider, victim):
                 if v in records:
@@ -200,7 +208,8 @@ def _register(world: SumoWorld, vid: str, base: GameParams, dt: float,
 
 
 def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObservation],
-             poses: dict[str, tuple[tuple[float, float, float], Body]], paths: dict[str, Path], conflicts: dict[tuple[int, int], Conflict | None],
+             poses: dict[str, tuple[tuple[float, float, float], Body]],
+             paths: dict[str, Path | None], conflicts: ConflictCache,
              scale: float, dt: float, t: float, clock_ns: Callable[[], int],
              on_trace: Callable[[TraceRow], None] | None, bg_dist: dict[str, float],
              game_ids: Collection[str]) -> None:
@@ -220,19 +229,19 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
         ox, oy, _ = other_pose
         if footprints_overlap(my_pose, my_body, other_pose, other_body):
             rec.collision = True
-        key = (id(my_path), id(paths[oid]))
-        if key not in conflicts:
-            conflicts[key] = find_conflict(my_path, paths[oid])
-        c = conflicts[key]
+        other_path = paths.get(oid)
+        if other_path is None:
+            continue
+        c = conflicts.get(gid, my_path, oid, other_path)
         if c is None:
             continue
         d_me = c.s_a - s_me
-        d_other = c.s_b - _centre_s(paths[oid], other)
+        d_other = c.s_b - _centre_s(other_path, other)
         cleared = d_me < -(me.length_m + other.width_m) / 2 or \
             d_other < -(other.length_m + me.width_m) / 2
         if rec.partner is None and not cleared:
             rec.partner = oid  # the first vehicle it plays with: crossing order is about this pair
-            rec.conflict_s = c.s_a
+            rec.conflict_at = my_path.lane_at(c.s_a)  # survives a rebuilt path
         if rec.partner == oid:
             _note_crossing(rec, gid, oid, d_me, d_other, t)
         if cleared:
@@ -248,8 +257,10 @@ def _control(world: SumoWorld, gid: str, rec: _Record, obs: dict[str, VehicleObs
         nearest = min(nearest, d_me / scale)
         if oid not in game_ids:
             bg_dist[oid] = min(bg_dist.get(oid, math.inf), d_other / scale)
-    if s_me > rec.conflict_s and gid not in rec.crossed:
-        rec.crossed[gid] = t  # also when the partner has gone
+    if rec.conflict_at is not None and gid not in rec.crossed:
+        off = my_path.offset_of(rec.conflict_at[0])
+        if off is None or s_me > off + rec.conflict_at[1]:
+            rec.crossed[gid] = t  # also when the partner has gone (or the lane is behind it)
     if accel == math.inf:
         t0 = clock_ns()
         accel = free_action(VehicleState(0.0, ego.speed_mps), rec.spec.params)

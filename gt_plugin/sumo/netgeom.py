@@ -36,6 +36,9 @@ class NetLanes:
         return [(c.getToLane().getID(), c.getViaLaneID() or "")
                 for c in self._net.getLane(lane_id).getOutgoing()]
 
+    def edge_lanes(self, edge_id: str) -> Sequence[str]:
+        return [ln.getID() for ln in self._net.getEdge(edge_id).getLanes()]
+
     def first_lane(self, edge_id: str) -> str:
         return self._net.getEdge(edge_id).getLanes()[0].getID()
 

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Protocol, Sequence
 
-__all__ = ["LaneSource", "Path", "Conflict", "build_path", "find_conflict", "PathError"]
+__all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "find_conflict",
+           "PathError"]
 
 Point = tuple[float, float]
 
@@ -30,6 +31,10 @@ class LaneSource(Protocol):
     def lane_edge(self, lane_id: str) -> str: ...
     def lane_links(self, lane_id: str) -> Sequence[tuple[str, str]]:
         """(to_lane, via_internal_lane or '') for each link leaving the lane."""
+        ...
+
+    def edge_lanes(self, edge_id: str) -> Sequence[str]:
+        """The lane ids of an edge."""
         ...
 
 
@@ -59,6 +64,14 @@ class Path:
     @cached_property
     def _offset_map(self) -> dict[str, float]:
         return dict(self.offsets)
+
+    def lane_at(self, s_m: float) -> tuple[str, float]:
+        """(lane id, position along it) of the point at arc length ``s_m`` on this path."""
+        lane, start = self.offsets[0]
+        for ln, off in self.offsets:
+            if off <= s_m:
+                lane, start = ln, off
+        return lane, s_m - start
 
     def pose_at(self, s_m: float) -> tuple[float, float, float]:
         """(x, y, heading [rad]) of the point at arc length ``s_m`` (extrapolated past the ends)."""
@@ -93,11 +106,14 @@ def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> 
     lanes = [start_lane]
     lane = start_lane
     for nxt in route_edges[1:]:
-        found = None
-        for to_lane, via in src.lane_links(lane):
-            if src.lane_edge(to_lane) == nxt:
-                found = (to_lane, via)
-                break
+        found = _link_to(src, lane, nxt)
+        if found is None and not lane.startswith(":"):
+            # on a multi-lane edge the vehicle may still have to change lanes: continue from a
+            # sibling lane that connects (same length; SUMO will move it there)
+            for sibling in src.edge_lanes(src.lane_edge(lane)):
+                found = _link_to(src, sibling, nxt)
+                if found is not None:
+                    break
         if found is None:
             raise PathError(f"no connection from lane {lane!r} to edge {nxt!r}")
         to_lane, via = found
@@ -133,6 +149,36 @@ def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> 
             seg_lane.append(ln)
         off += length
     return Path(tuple(lanes), tuple(offsets), tuple(points), tuple(s), tuple(seg_lane))
+
+
+def _link_to(src: LaneSource, lane: str, edge: str) -> tuple[str, str] | None:
+    for to_lane, via in src.lane_links(lane):
+        if src.lane_edge(to_lane) == edge:
+            return to_lane, via
+    return None
+
+
+class ConflictCache:
+    """Conflicts between vehicles' current paths, by vehicle ids.
+
+    An entry holds the two paths it was computed for and is recomputed when either vehicle's path
+    object changes (a rebuilt path after a lane change, or a new vehicle with a recycled id).
+    """
+
+    def __init__(self) -> None:
+        self._entries: dict[tuple[str, str], tuple[Path, Path, Conflict | None]] = {}
+
+    def get(self, a_id: str, a_path: Path, b_id: str, b_path: Path) -> Conflict | None:
+        e = self._entries.get((a_id, b_id))
+        if e is None or e[0] is not a_path or e[1] is not b_path:
+            e = (a_path, b_path, find_conflict(a_path, b_path))
+            self._entries[(a_id, b_id)] = e
+        return e[2]
+
+    def forget(self, vid: str) -> None:
+        """Drop every entry of a vehicle that has left."""
+        for key in [k for k in self._entries if vid in k]:
+            del self._entries[key]
 
 
 def _segment_hit(p: Point, p2: Point, q: Point, q2: Point) -> tuple[float, float] | None:

@@ -186,6 +186,9 @@ class SumoWorld:
     def lane_links(self, lane_id: str) -> Sequence[tuple[str, str]]:
         return self._lane(lane_id)[3]
 
+    def edge_lanes(self, edge_id: str) -> Sequence[str]:
+        return [f"{edge_id}_{i}" for i in range(self._ls.edge.getLaneNumber(edge_id))]
+
     def _lane(self, lane_id: str) -> tuple:
         c = self._lane_cache.get(lane_id)
         if c is None:

@@ -56,3 +56,19 @@ obstacle = { controller = "nash", distance_m = 1.0 }
     assert [r["scenario"] for r in rows] == ["far", "far", "ok", "ok"]
     assert all("off the first lane" in r["error"] for r in rows[:2])
     assert all(r["error"] == "" and r["outcome"] == "deadlock" for r in rows[2:])
+
+
+def test_resume_keeps_failing_when_error_rows_remain(tmp_path):
+    bad = tmp_path / "cases.toml"
+    bad.write_text("""
+[[case]]
+id = "far"
+duration_s = 2.0
+expected_outcome = "deadlock"
+ego = { controller = "nash", distance_m = 20.0 }
+obstacle = { controller = "nash", distance_m = 1.0 }
+""")
+    out = tmp_path / "r.csv"
+    args = [str(bad), "--stage", "sumo", "--workers", "1", "--output", str(out)]
+    assert main(args) == 1
+    assert main(args + ["--resume"]) == 1  # nothing left to run, but the file holds an error row

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import math
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 from gt_plugin.sumo.netgeom import NetLanes, place_pair
-from tests.integration.helpers import (CONSTANT_TYPE, GAME_TYPE, SHIPPED_CFG, SHIPPED_NET,
+from tests.integration.helpers import (CONSTANT_TYPE, GAME_TYPE, ROOT, SHIPPED_CFG, SHIPPED_NET,
                                        by_vehicle, game_vehicle, run_cli, write_case)
 
 SCALE = 10.0  # SUMO metres per controller metre
@@ -136,3 +137,40 @@ def test_shipped_pure_xml_obstacle_examples(tmp_path, example, first):
     assert r.code == 0, r.stderr
     (row,) = r.rows
     assert row["crossed_first"] == first and row["collision"] == "0"
+
+
+def test_two_lane_network_with_lane_changing_background_traffic(tmp_path):
+    """Background cars that must change lanes (no link from their lane) do not stop the run."""
+    nodes = tmp_path / "two.nod.xml"
+    nodes.write_text("""<nodes>
+    <node id="C" x="0" y="0" type="priority" radius="1.0"/>
+    <node id="W" x="-100" y="0" type="dead_end"/><node id="E" x="100" y="0" type="dead_end"/>
+    <node id="S" x="0" y="-100" type="dead_end"/><node id="N" x="0" y="100" type="dead_end"/>
+</nodes>""")
+    edges = tmp_path / "two.edg.xml"
+    edges.write_text("""<edges>
+    <edge id="W2C" from="W" to="C" numLanes="2" speed="13.89"/>
+    <edge id="C2E" from="C" to="E" numLanes="2" speed="13.89"/>
+    <edge id="S2C" from="S" to="C" numLanes="2" speed="13.89"/>
+    <edge id="C2N" from="C" to="N" numLanes="2" speed="13.89"/>
+    <edge id="C2W" from="C" to="W" numLanes="2" speed="13.89"/>
+</edges>""")
+    net = tmp_path / "two.net.xml"
+    env = {"SUMO_HOME": str(Path(_netconvert()).parents[1])}
+    subprocess.run([_netconvert(), "-n", str(nodes), "-e", str(edges), "-o", str(net),
+                    "--offset.disable-normalization", "true", "--no-turnarounds", "true",
+                    "--no-warnings", "true"], check=True, capture_output=True, env=env)
+    place = place_pair(NetLanes(net), ["W2C", "C2E"], ["S2C", "C2N"], 10.0, 10.0, 4.0, 4.0)
+    vehicles = [game_vehicle("ego", "W2C C2E", place.depart_pos_a_m, "nash"),
+                game_vehicle("other", "S2C C2N", place.depart_pos_b_m, "nash")]
+    # left-turners starting on the right-hand lane 0, which only leads straight on or right
+    for k in range(4):
+        vehicles.append(f'<vehicle id="bg{k}" depart="{k}" departLane="0" departSpeed="max">'
+                        '<route edges="S2C C2W"/></vehicle>')
+    cfg = write_case(tmp_path, net, vehicles, types=(GAME_TYPE,), end=25)
+    r = run_cli(cfg, output=tmp_path / "o.csv")
+    assert r.code == 0, r.stderr
+    assert {row["vehicle"] for row in r.rows} == {"ego", "other"}
+    hil = subprocess.run([sys.executable, "-m", "hil_bridge.run", str(cfg), "--end", "15"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert hil.returncode == 0, hil.stderr

@@ -76,6 +76,17 @@ def test_resume_after_a_real_kill(tmp_path):
     assert part.read_bytes() == full.read_bytes()
 
 
+def test_resume_refuses_a_file_written_with_another_seed(tmp_path, capsys):
+    out = tmp_path / "r.csv"
+    args = [str(SIM), "--stage", "ideal", "--only", "1A", "--trials", "2", "--workers", "1",
+            "--no-timing", "--output", str(out)]
+    assert main(args + ["--seed", "1"]) == 0
+    before = out.read_bytes()
+    assert main(args + ["--seed", "2", "--resume"]) == 2
+    assert "--seed 2" in capsys.readouterr().err
+    assert out.read_bytes() == before
+
+
 def test_bad_arguments_are_one_line_errors(tmp_path, capsys):
     assert main([str(SIM), "--stage", "ideal", "--only", "9Z"]) == 2
     assert "no case 9Z" in capsys.readouterr().err

@@ -3,18 +3,13 @@
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.game import (GameParams, nash_action, reference_nash, reference_stackelberg,
+from gt_plugin.game import (GameParams, VehicleState, nash_action, reference_nash, reference_stackelberg,
                             solve_nash, solve_stackelberg, stackelberg_action)
 from gt_plugin.game.model import player_cost, potential
 from tests.unit.strategies import params, states
 
-# numba's tanh may differ from libm's by an ulp, so a different index is accepted only where the
-# reference's own costs show an exact tie up to rounding.
-TIE = 1e-12
-
-
-def _tied(a: float, b: float) -> bool:
-    return abs(a - b) <= TIE * max(1.0, abs(a), abs(b))
+# The kernels use the same libm tanh in the same order as the reference: actions and values must
+# agree exactly, ties included.
 
 
 @settings(max_examples=2500)
@@ -44,20 +39,21 @@ def test_stackelberg_matches_reference_random_games(p, ego, other, leader):
 def _check_nash(ego, other, p):
     fast, ref = solve_nash(ego, other, p), reference_nash(ego, other, p)
     assert nash_action(ego, other, p) == fast.ego_accel_mps2
-    assert _tied(fast.value, ref.value)
-    if (fast.ego_index, fast.other_index) != (ref.ego_index, ref.other_index):
-        assert _tied(potential(ego, fast.ego_accel_mps2, other, fast.other_accel_mps2, p), ref.value)
+    assert fast == ref
 
 
 def _check_stackelberg(ego, other, p, leader):
     fast, ref = solve_stackelberg(ego, other, p, leader), reference_stackelberg(ego, other, p, leader)
     assert stackelberg_action(ego, other, p, leader) == fast.ego_accel_mps2
-    assert _tied(fast.value, ref.value)
-    if (fast.ego_index, fast.other_index) != (ref.ego_index, ref.other_index):
-        l_state, f_state = (ego, other) if leader else (other, ego)
-        u_l, u_f = ((fast.ego_accel_mps2, fast.other_accel_mps2) if leader
-                    else (fast.other_accel_mps2, fast.ego_accel_mps2))
-        assert _tied(player_cost(l_state, u_l, f_state, u_f, p), ref.value)
+    assert fast == ref
+
+
+def test_follower_tie_found_in_review_goes_to_the_lower_leader_cost():
+    # An exact follower tie (indices 3 and 4): the strong equilibrium takes the one with the lower
+    # leader cost. A penalty evaluated 1 ulp differently once broke it.
+    ego = VehicleState(0.8554671286239073, 0.5039882062527606)
+    other = VehicleState(0.34920614863168087, 0.5436506108095116)
+    _check_stackelberg(ego, other, GameParams(), True)
 
 
 @settings(max_examples=300)

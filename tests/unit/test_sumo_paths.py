@@ -36,6 +36,9 @@ class Lanes:
     def lane_links(self, lane):
         return self.links.get(lane, [])
 
+    def edge_lanes(self, edge):
+        return [edge]
+
 
 def test_path_follows_links_through_internal_lanes():
     p = build_path(Lanes(), "W_in", ["W_in", "E_out"])
@@ -66,3 +69,38 @@ def test_diverging_paths_from_one_lane_are_not_a_conflict():
 def test_unconnected_route_is_a_path_error():
     with pytest.raises(PathError, match="no connection"):
         build_path(Lanes(), "W_in", ["W_in", "N_out"])
+
+
+def test_conflict_cache_recomputes_when_a_vehicle_gets_another_path():
+    from gt_plugin.sumo.paths import ConflictCache
+
+    lanes = Lanes()
+    we = build_path(lanes, "W_in", ["W_in", "E_out"])
+    sn = build_path(lanes, "S_in", ["S_in", "N_out"])
+    sw = build_path(lanes, "S_in", ["S_in", "W_out"])
+    cache = ConflictCache()
+    first = cache.get("a", we, "b", sn)
+    assert first is not None
+    # 'b' is now another vehicle (or rebuilt) with a path that never meets a's: no stale answer
+    assert cache.get("a", we, "b", sw) == find_conflict(we, sw)
+    assert cache.get("a", we, "b", sn) == first
+    cache.forget("b")
+    assert cache._entries == {}
+
+
+def test_a_lane_without_the_link_continues_from_a_sibling_lane():
+    class TwoLane(Lanes):
+        def __init__(self) -> None:
+            super().__init__()
+            self.shape["S_in_1"] = [(4.8, -50.0), (4.8, -4.2)]
+            self.links["S_in"] = [("N_out", ":c_sn")]          # lane 0: straight only
+            self.links["S_in_1"] = [("W_out", ":c_sw")]        # lane 1: the left turn
+
+        def lane_edge(self, lane):
+            return "S_in" if lane in ("S_in", "S_in_1") else lane
+
+        def edge_lanes(self, edge):
+            return ["S_in", "S_in_1"] if edge == "S_in" else [edge]
+
+    p = build_path(TwoLane(), "S_in", ["S_in", "W_out"])
+    assert p.lanes == ("S_in", ":c_sw", "W_out")
