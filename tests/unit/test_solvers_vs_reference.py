@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from gt_plugin.game import (GameParams, VehicleState, nash_action, reference_nash, reference_stackelberg,
                             solve_nash, solve_stackelberg, stackelberg_action)
-from gt_plugin.game.model import player_cost, potential
+from gt_plugin.game.model import player_cost
 from tests.unit.strategies import params, states
 
 # The kernels use the same libm tanh in the same order as the reference: actions and values must
