@@ -76,8 +76,8 @@ class HilParams:
         How the chosen acceleration becomes the PI loop's speed reference. ``one_step`` (default):
         the model's next speed ``max(v_est + u dt, 0)`` (dt = the game's 0.1 s), recomputed from
         the estimate every tick, what a direct port of the controller's own model does. The PI
-        error is then always ``u dt``, so the throttle integrates the acceleration: measured, the
-        car realises about 45% of a held acceleration, a lag that adds to the drivetrain's.
+        error is then always ``u dt``, so the throttle integrates the acceleration: a review measured
+        that the car realises about 45% of a held acceleration, a lag on top of the drivetrain's.
         ``integrated``: a reference advanced by ``u`` every tick, which the PI tracks more
         tightly; with it the noise-free 3A collides through lag alone (docs/hil.md).
     """
