@@ -81,6 +81,14 @@ def _netconvert() -> str:
     return os.path.join(sumo.SUMO_HOME, "bin", "netconvert")
 
 
+def netconvert(nodes: Path, edges: Path, net: Path) -> None:
+    """Build a network with the wheel's netconvert, our ids and centre kept, no U-turns."""
+    env = {"SUMO_HOME": str(Path(_netconvert()).parents[1])}
+    subprocess.run([_netconvert(), "-n", str(nodes), "-e", str(edges), "-o", str(net),
+                    "--offset.disable-normalization", "true", "--no-turnarounds", "true",
+                    "--no-warnings", "true"], check=True, capture_output=True, env=env)
+
+
 def build_oblique_net(folder: Path, angle_deg: float, arm_m: float) -> Path:
     """Two straight roads crossing at ``angle_deg`` with arms of ``arm_m``, not the shipped net."""
     a = math.radians(angle_deg)
@@ -100,10 +108,7 @@ def build_oblique_net(folder: Path, angle_deg: float, arm_m: float) -> Path:
     <edge id="C2Q" from="C" to="Q" numLanes="1" speed="13.89" priority="1"/>
 </edges>""")
     net = folder / "oblique.net.xml"
-    env = {"SUMO_HOME": str(Path(_netconvert()).parents[1])}
-    subprocess.run([_netconvert(), "-n", str(nodes), "-e", str(edges), "-o", str(net),
-                    "--offset.disable-normalization", "true", "--no-turnarounds", "true",
-                    "--no-warnings", "true"], check=True, capture_output=True, env=env)
+    netconvert(nodes, edges, net)
     return net
 
 
@@ -156,10 +161,7 @@ def test_two_lane_network_with_lane_changing_background_traffic(tmp_path):
     <edge id="C2W" from="C" to="W" numLanes="2" speed="13.89"/>
 </edges>""")
     net = tmp_path / "two.net.xml"
-    env = {"SUMO_HOME": str(Path(_netconvert()).parents[1])}
-    subprocess.run([_netconvert(), "-n", str(nodes), "-e", str(edges), "-o", str(net),
-                    "--offset.disable-normalization", "true", "--no-turnarounds", "true",
-                    "--no-warnings", "true"], check=True, capture_output=True, env=env)
+    netconvert(nodes, edges, net)
     place = place_pair(NetLanes(net), ["W2C", "C2E"], ["S2C", "C2N"], 10.0, 10.0, 4.0, 4.0)
     vehicles = [game_vehicle("ego", "W2C C2E", place.depart_pos_a_m, "nash"),
                 game_vehicle("other", "S2C C2N", place.depart_pos_b_m, "nash")]
