@@ -148,14 +148,12 @@ class _Car:
         self.vid, self.spec, self.qcar, self.path = vid, spec, qcar, path
         self.s0_sumo, self.length_m, self.width_m = s0_sumo, length_m, width_m
         self.params = params
-        self.rng = rng
         self.next_tick_s = phase_s
         self.pi = SpeedPI(params.pi)
         self.ref_mps = 0.0
         self.link = DelayedLink(params.link, np.random.default_rng(rng.integers(2 ** 63)))
         self.controllers: dict[float, Controller] = {}
         self.counts0: int | None = None
-        self.accel_mps2 = 0.0
         self.latency: list[tuple[float, float]] = []
         self.faults: list[Fault] = []
         self.truth_at_step: float = 0.0  # true progress [QCar m] at the last SUMO step
@@ -450,10 +448,8 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
         car.faults.append(Fault(t, car.vid, kind, fault))
         car.pi.reset()
         car.ref_mps = v_m
-        car.accel_mps2 = 0.0
         qcar.write(0.0, 0.0)
         return
-    car.accel_mps2 = accel
     if params.speed_reference == "one_step":
         # the model's next speed, v(t+1) = max(v + u dt, 0) with the game's dt, from the estimate
         ref = min(max(v_m + accel * car.spec.params.dt_s, 0.0), params.v_max_mps)
