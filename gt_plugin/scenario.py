@@ -12,16 +12,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from gt_plugin.controllers import (CONTROLLER_NAMES, ROLE_NAMES, ConstantSpeed, Controller,
-                                   FastThenBrake, NashController, StackelbergController)
+from gt_plugin.control import CONTROLLERS, Controller, ControllerConfig, controller_kind
 from gt_plugin.game import PARAM_FIELDS, GameParams, VehicleState
 
 __all__ = ["OUTCOMES", "ScenarioError", "VehicleSpec", "CaseSpec", "load_cases", "build_controller"]
 
 OUTCOMES = ("deadlock", "ego_first", "obstacle_first", "collision", "simultaneous")
 
-_VEHICLE_KEYS = {"controller", "role", "distance_m", "speed_mps", "brake_distance_m",
-                 "decel_mps2", "final_speed_mps", "params"}
+# every scripted obstacle's options, from the controller registry
+_OPTION_KEYS = {o for k in CONTROLLERS.values() for o in (*k.options, *(n for n, _ in k.defaults))}
+_VEHICLE_KEYS = {"controller", "role", "distance_m", "speed_mps", "params"} | _OPTION_KEYS
 _CASE_KEYS = {"id", "description", "ego", "obstacle", "duration_s", "expected_outcome", "note"}
 _TOP_KEYS = {"defaults", "params", "case"}
 
@@ -38,14 +38,25 @@ class VehicleSpec:
     distance_m: float
     speed_mps: float
     role: str | None = None
-    brake_distance_m: float | None = None
-    decel_mps2: float | None = None
-    final_speed_mps: float = 0.0
+    options: tuple[tuple[str, float], ...] = ()
     params: tuple[tuple[str, Any], ...] = ()
 
     @property
     def initial_state(self) -> VehicleState:
         return VehicleState(self.distance_m, self.speed_mps)
+
+    def option(self, name: str) -> float:
+        """A scripted obstacle's setting (its registry default when the file leaves it out).
+
+        Raises
+        ------
+        KeyError
+            If the controller has no such option.
+        """
+        opts = dict(self.options)
+        if name in opts:
+            return opts[name]
+        return dict(controller_kind(self.controller).defaults)[name]
 
 
 @dataclass(frozen=True)
@@ -63,16 +74,9 @@ class CaseSpec:
 
 
 def build_controller(spec: VehicleSpec, params: GameParams) -> Controller:
-    """The controller a vehicle spec describes, with its parameter overrides applied."""
+    """The controller a vehicle spec describes (from the registry), its overrides applied."""
     p = params.with_overrides(**dict(spec.params)) if spec.params else params
-    if spec.controller == "nash":
-        return NashController(p)
-    if spec.controller == "stackelberg":
-        return StackelbergController(p, is_leader=spec.role == "leader")
-    if spec.controller == "constant_speed":
-        return ConstantSpeed()
-    assert spec.brake_distance_m is not None and spec.decel_mps2 is not None
-    return FastThenBrake(spec.brake_distance_m, spec.decel_mps2, spec.final_speed_mps, p.dt_s)
+    return controller_kind(spec.controller).build(ControllerConfig(p, spec.role, spec.options))
 
 
 def load_cases(path: str | Path, params: GameParams | None = None) -> list[CaseSpec]:
@@ -149,35 +153,37 @@ def _case(c: dict[str, Any], defaults: dict[str, Any], base: GameParams, label: 
 def _vehicle(v: dict[str, Any], base: GameParams, label: str) -> VehicleSpec:
     _no_unknown(v, _VEHICLE_KEYS, label)
     ctrl = v.get("controller")
-    if ctrl not in CONTROLLER_NAMES:
+    if not isinstance(ctrl, str) or ctrl not in CONTROLLERS:
         raise ScenarioError(f"{label}: key 'controller': {ctrl!r} is not one of "
-                            f"{', '.join(CONTROLLER_NAMES)}")
+                            f"{', '.join(CONTROLLERS)}")
+    kind = CONTROLLERS[ctrl]
     role = v.get("role")
-    if ctrl == "stackelberg" and role not in ROLE_NAMES:
-        raise ScenarioError(f"{label}: key 'role': {role!r} is not one of {', '.join(ROLE_NAMES)}")
-    if ctrl != "stackelberg" and role is not None:
-        raise ScenarioError(f"{label}: key 'role': only a stackelberg vehicle has a role")
+    if kind.roles and role not in kind.roles:
+        raise ScenarioError(f"{label}: key 'role': {role!r} is not one of {', '.join(kind.roles)}")
+    if not kind.roles and role is not None:
+        raise ScenarioError(f"{label}: key 'role': a {ctrl} vehicle has no role")
     dist = _number(v.get("distance_m"), f"{label}: key 'distance_m'")
     speed = _number(v.get("speed_mps", 0.0), f"{label}: key 'speed_mps'", nonneg=True)
-    brake = decel = None
-    final = 0.0
-    if ctrl == "fast_then_brake":
-        brake = _number(v.get("brake_distance_m"), f"{label}: key 'brake_distance_m'")
-        decel = _number(v.get("decel_mps2"), f"{label}: key 'decel_mps2'", positive=True)
-        final = _number(v.get("final_speed_mps", 0.0), f"{label}: key 'final_speed_mps'",
-                        nonneg=True)
-    else:
-        for key in ("brake_distance_m", "decel_mps2", "final_speed_mps"):
-            if key in v:
-                raise ScenarioError(f"{label}: key '{key}': only a fast_then_brake vehicle has it")
+    mine = set(kind.options) | {n for n, _ in kind.defaults}
+    for key in sorted(_OPTION_KEYS & set(v) - mine):
+        raise ScenarioError(f"{label}: key '{key}': a {ctrl} vehicle does not take it")
+    options = []
+    for key in kind.options:
+        options.append((key, _number(v.get(key), f"{label}: key '{key}'")))
+    for key, _ in kind.defaults:
+        if key in v:
+            options.append((key, _number(v[key], f"{label}: key '{key}'")))
     overrides = _param_table(v.get("params", {}), f"{label}: key 'params'")
     try:
         base.with_overrides(**overrides)
     except (KeyError, ValueError, TypeError) as exc:
         raise ScenarioError(f"{label}: key 'params': {_msg(exc)}") from None
+    try:
+        kind.build(ControllerConfig(base, role, tuple(options)))
+    except ValueError as exc:  # the controller's own checks name the option
+        raise ScenarioError(f"{label}: key {_msg(exc)}") from None
     return VehicleSpec(controller=ctrl, distance_m=dist, speed_mps=speed, role=role,
-                       brake_distance_m=brake, decel_mps2=decel, final_speed_mps=final,
-                       params=tuple(sorted(overrides.items())))
+                       options=tuple(options), params=tuple(sorted(overrides.items())))
 
 
 def _param_table(table: Any, label: str) -> dict[str, Any]:

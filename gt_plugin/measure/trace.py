@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "TraceRow"]
+__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "SUMMARY_COLUMNS", "TraceRow"]
 
 TRACE_COLUMNS = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
                  "decision_us")
@@ -32,3 +32,8 @@ RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_r
                   "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
                   "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
                   "obstacle_clear_time_s", "error")
+
+# One row per game vehicle of a run (gt_plugin.run --output); units are the controller's.
+SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
+                   "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
+                   "collision", "crossed_first", "clear_time_s", "sim_end_s")

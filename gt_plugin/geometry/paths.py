@@ -14,7 +14,7 @@ from functools import cached_property
 from typing import Protocol, Sequence
 
 __all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "find_conflict",
-           "PathError"]
+           "PathError", "centre_s"]
 
 Point = tuple[float, float]
 
@@ -149,6 +149,20 @@ def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> 
             seg_lane.append(ln)
         off += length
     return Path(tuple(lanes), tuple(offsets), tuple(points), tuple(s), tuple(seg_lane))
+
+
+def centre_s(path: Path, vehicle_id: str, lane_id: str, lane_pos_m: float, length_m: float) -> float:
+    """Arc length of a vehicle's centre on its path, from its lane and front-bumper lane position.
+
+    Raises
+    ------
+    PathError
+        If the lane is not on the path (only between a lane change and the path's rebuild).
+    """
+    off = path.offset_of(lane_id)
+    if off is None:
+        raise PathError(f"vehicle {vehicle_id!r} is on lane {lane_id!r}, off its path")
+    return off + lane_pos_m - length_m / 2
 
 
 def _link_to(src: LaneSource, lane: str, edge: str) -> tuple[str, str] | None:

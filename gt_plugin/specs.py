@@ -14,14 +14,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable
 
-from gt_plugin.controllers import Controller, NashController, StackelbergController
+from gt_plugin.control import (CONTROLLERS, Controller, ControllerConfig, UnknownControllerError,
+                               controller_kind)
 from gt_plugin.game import PARAM_FIELDS, GameParams
 
-__all__ = ["SpecError", "GameSpec", "GAME_CONTROLLERS", "parse_spec", "scan_route_files"]
+__all__ = ["SpecError", "GameSpec", "parse_spec", "check_step", "scan_route_files"]
 
-GAME_CONTROLLERS = ("nash", "stackelberg")
 _MEASURED = {"crossing_angle_rad"}
-_MIN_ANGLE_RAD = 0.01
 _META = {"controller", "role"}
 
 
@@ -37,25 +36,10 @@ class GameSpec:
     role: str
     params: GameParams
 
-    def build(self, params: GameParams | None = None) -> Controller:
-        """The controller, optionally with other parameters (e.g. a measured crossing angle)."""
-        p = params or self.params
-        if self.controller == "nash":
-            return NashController(p)
-        return StackelbergController(p, is_leader=self.role == "leader")
-
-    def controller_at(self, angle_rad: float, cache: dict[float, Controller]) -> Controller:
-        """The controller for a pair whose paths cross at ``angle_rad``, memoised in ``cache``.
-
-        The angle is kept inside GameParams' open range (merges are near-parallel) and rounded to a
-        microradian so that one controller serves every step of a pair.
-        """
-        angle = round(min(max(angle_rad, _MIN_ANGLE_RAD), math.pi - _MIN_ANGLE_RAD), 6)
-        ctrl = cache.get(angle)
-        if ctrl is None:
-            ctrl = self.build(self.params.with_overrides(crossing_angle_rad=angle))
-            cache[angle] = ctrl
-        return ctrl
+    def build(self) -> Controller:
+        """A fresh controller for this vehicle (from the controller registry)."""
+        return controller_kind(self.controller).build(
+            ControllerConfig(self.params, self.role if self.role != "-" else None))
 
 
 def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpec | None:
@@ -71,15 +55,18 @@ def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpe
     ctrl = get("gt.controller").strip()
     if not ctrl:
         return None
-    if ctrl not in GAME_CONTROLLERS:
-        raise SpecError(f"{who}: gt.controller {ctrl!r} is not one of {', '.join(GAME_CONTROLLERS)}")
+    try:
+        kind = controller_kind(ctrl, game_only=True)
+    except UnknownControllerError as exc:
+        raise SpecError(f"{who}: gt.controller {exc}") from None
     role = get("gt.role").strip()
-    if ctrl == "stackelberg":
-        if role not in ("leader", "follower"):
-            raise SpecError(f"{who}: gt.role {role!r} must be 'leader' or 'follower' "
-                            "for a stackelberg vehicle")
+    if kind.roles:
+        if role not in kind.roles:
+            raise SpecError(f"{who}: gt.role {role!r} must be "
+                            f"{' or '.join(repr(r) for r in kind.roles)} for a {ctrl} vehicle")
     elif role:
-        raise SpecError(f"{who}: gt.role {role!r} is only for stackelberg vehicles")
+        raise SpecError(f"{who}: gt.role {role!r} is only for vehicles whose controller takes a "
+                        f"role ({', '.join(_with_roles())})")
     overrides = {}
     for name in PARAM_FIELDS:
         raw = get(f"gt.{name}").strip()
@@ -90,6 +77,25 @@ def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpe
     except (KeyError, ValueError) as exc:
         raise SpecError(f"{who}: gt.{_field_of(exc, overrides)}: {exc.args[0]}") from None
     return GameSpec(ctrl, role or "-", params)
+
+
+def check_step(spec: GameSpec, step_s: float, who: str) -> None:
+    """A game vehicle's model step must be the world's step: the game predicts with the same
+    update the simulator applies.
+
+    Raises
+    ------
+    SpecError
+        Naming the vehicle, both steps and the fix.
+    """
+    if abs(spec.params.dt_s - step_s) > 1e-9:
+        raise SpecError(f"{who}: the controller's dt_s {spec.params.dt_s} s differs from "
+                        f"SUMO's step length {step_s} s; set --step-length {spec.params.dt_s} "
+                        "(or gt.dt_s to the step length)")
+
+
+def _with_roles() -> list[str]:
+    return [n for n, k in CONTROLLERS.items() if k.roles and k.is_game]
 
 
 def _value(name: str, raw: str, who: str) -> object:

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 if TYPE_CHECKING:
-    from gt_plugin.trace import TraceRow
+    from gt_plugin.measure.trace import TraceRow
 
 __all__ = ["REST_SPEED_MPS", "PairMetrics", "LatencySummary", "summarise_latency", "crossing_time",
            "classify", "pair_metrics"]

@@ -1,0 +1,120 @@
+"""Controllers by name: the one table every stage, scenario file and ``gt.controller`` key uses.
+
+Pure. A new controller is one class (answering :class:`~gt_plugin.control.controllers.Controller`)
+and one entry in :data:`CONTROLLERS`. The table is a read-only mapping built here, so nothing
+registers itself at import and nothing can change it at run time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Callable, Mapping
+
+from gt_plugin.control.controllers import (ConstantSpeed, Controller, FastThenBrake,
+                                           NashController, StackelbergController)
+from gt_plugin.game import GameParams
+
+__all__ = ["ControllerConfig", "ControllerKind", "CONTROLLERS", "CONTROLLER_NAMES",
+           "GAME_CONTROLLER_NAMES", "ROLE_NAMES", "UnknownControllerError", "controller_kind",
+           "build_controller"]
+
+ROLE_NAMES = ("leader", "follower")
+
+
+class UnknownControllerError(KeyError):
+    """A controller name that is not in the table; the message lists the known ones."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """What building one vehicle's controller takes.
+
+    Attributes
+    ----------
+    params
+        The game parameters (with the vehicle's own overrides applied).
+    role
+        ``leader`` / ``follower`` for a controller that takes a role, else None.
+    options
+        A scripted obstacle's settings, as (name, value) pairs (see ``ControllerKind.options``).
+    """
+
+    params: GameParams
+    role: str | None = None
+    options: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class ControllerKind:
+    """One entry of the table.
+
+    Attributes
+    ----------
+    name
+        The name in scenario files and ``gt.controller``.
+    is_game
+        A game player (decides from the others' states) rather than a scripted obstacle.
+    roles
+        The roles it must be given one of; () if it takes none.
+    options
+        Settings it requires (scripted obstacles), and ``defaults`` those that may be left out.
+    build
+        Makes the controller from a :class:`ControllerConfig`.
+    summary
+        One line for help texts.
+    """
+
+    name: str
+    is_game: bool
+    roles: tuple[str, ...]
+    options: tuple[str, ...]
+    defaults: tuple[tuple[str, float], ...]
+    build: Callable[[ControllerConfig], Controller]
+    summary: str
+
+
+def _fast_then_brake(c: ControllerConfig) -> Controller:
+    o = dict(c.options)
+    return FastThenBrake(o["brake_distance_m"], o["decel_mps2"], o.get("final_speed_mps", 0.0),
+                         c.params.dt_s)
+
+
+CONTROLLERS: Mapping[str, ControllerKind] = MappingProxyType({k.name: k for k in (
+    ControllerKind("nash", True, (), (), (), lambda c: NashController(c.params),
+                   "Algorithm 1: minimise the exact potential, itself as ego"),
+    ControllerKind("stackelberg", True, ROLE_NAMES, (), (),
+                   lambda c: StackelbergController(c.params, is_leader=c.role == "leader"),
+                   "Algorithm 2: strong Stackelberg equilibrium in its role"),
+    ControllerKind("constant_speed", False, (), (), (), lambda c: ConstantSpeed(),
+                   "scripted obstacle: holds its initial speed"),
+    ControllerKind("fast_then_brake", False, (), ("brake_distance_m", "decel_mps2"),
+                   (("final_speed_mps", 0.0),), _fast_then_brake,
+                   "scripted obstacle: cruises, then brakes to a final speed"),
+)})
+
+CONTROLLER_NAMES: tuple[str, ...] = tuple(CONTROLLERS)
+GAME_CONTROLLER_NAMES: tuple[str, ...] = tuple(n for n, k in CONTROLLERS.items() if k.is_game)
+
+
+def controller_kind(name: str, game_only: bool = False) -> ControllerKind:
+    """The table entry for ``name``.
+
+    Raises
+    ------
+    UnknownControllerError
+        Naming the known controllers (only the game ones with ``game_only``).
+    """
+    kind = CONTROLLERS.get(name)
+    if kind is None or (game_only and not kind.is_game):
+        known = GAME_CONTROLLER_NAMES if game_only else CONTROLLER_NAMES
+        raise UnknownControllerError(f"{name!r} is not one of {', '.join(known)}")
+    return kind
+
+
+def build_controller(name: str, config: ControllerConfig) -> Controller:
+    """The controller called ``name``, built from ``config``."""
+    return controller_kind(name).build(config)

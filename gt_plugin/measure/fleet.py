@@ -1,0 +1,186 @@
+"""What a whole run measures per game vehicle, and its per-step trace: two step listeners.
+
+Both read only the loops' snapshots (:mod:`gt_plugin.measure.listener`), so the SUMO loop and the
+hil loop are measured the same way. Figures are in controller units (world units / scale).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+from gt_plugin.control.policy import cleared
+from gt_plugin.geometry import Body, footprints_overlap
+from gt_plugin.measure.listener import DecisionSample, StepSnapshot, VehicleSample
+from gt_plugin.measure.metrics import summarise_latency
+from gt_plugin.measure.trace import TraceRow
+
+__all__ = ["VehicleSummary", "FleetRecorder", "TraceRecorder"]
+
+
+@dataclass(frozen=True)
+class VehicleSummary:
+    """One game vehicle's results (controller scale), a row of ``--output``."""
+
+    vehicle: str
+    controller: str
+    role: str
+    min_distance_m: float
+    avg_speed_mps: float
+    decisions: int
+    decision_mean_us: float
+    decision_p95_us: float
+    decision_max_us: float
+    collision: bool
+    crossed_first: str
+    clear_time_s: float
+    sim_end_s: float
+
+
+@dataclass
+class _Record:
+    """Accumulator of one game vehicle while it is in the run."""
+
+    controller: str
+    role: str
+    min_dist_m: float = math.inf
+    speed_sum: float = 0.0
+    steps: int = 0
+    decision_us: list[float] = field(default_factory=list)
+    collision: bool = False
+    partner: str | None = None
+    conflict_at: tuple[str, float] | None = None  # (lane, position) where it meets the partner
+    crossed: dict[str, float] = field(default_factory=dict)
+
+
+class FleetRecorder:
+    """Per game vehicle: closest approach, speed, decision times, collisions, crossing order.
+
+    - ``min_distance_m``: centre to centre, to the vehicles it played with;
+    - ``collision``: the simulator reported one involving it, or its footprint overlapped any
+      vehicle's;
+    - ``crossed_first``: who first passed the conflict point it shares with its first partner
+      (``+``-joined if at once; ``none``), and ``clear_time_s`` when it passed it itself.
+
+    A vehicle's summary is made when it leaves (or at the end) and handed to ``on_done``.
+    """
+
+    def __init__(self, on_done: Callable[[VehicleSummary], None] | None = None) -> None:
+        self.summaries: list[VehicleSummary] = []
+        self._on_done = on_done
+        self._records: dict[str, _Record] = {}
+
+    def step(self, snap: StepSnapshot) -> bool:
+        t = snap.time_s
+        for vid in [v for v in self._records if v not in snap.vehicles]:
+            self._finish(vid, t)  # arrived, removed or teleported away: its record is complete
+        collided = {v for c in snap.collisions for v in c[:2]}
+        for d in snap.decisions:
+            rec = self._records.get(d.vehicle_id)
+            if rec is None:
+                rec = self._records[d.vehicle_id] = _Record(d.controller, d.role)
+            me = snap.vehicles.get(d.vehicle_id)
+            if me is None:
+                continue
+            if d.vehicle_id in collided:
+                rec.collision = True
+            self._one(rec, d, me, snap)
+        return True
+
+    def cleanup(self, time_s: float) -> None:
+        for vid in list(self._records):
+            self._finish(vid, time_s)
+
+    def _one(self, rec: _Record, d: DecisionSample, me: VehicleSample,
+             snap: StepSnapshot) -> None:
+        k = snap.scale
+        gid = d.vehicle_id
+        body = Body(me.length_m, me.width_m)
+        for oid, o in snap.vehicles.items():
+            if oid != gid and footprints_overlap(me.pose, body, o.pose, Body(o.length_m,
+                                                                             o.width_m)):
+                rec.collision = True
+        for e in d.view.encounters:
+            if not e.known:
+                continue
+            gone = cleared(d.view, e)
+            if rec.partner is None and not gone and me.path is not None:
+                rec.partner = e.other_id  # the first vehicle it plays with: crossing order is
+                rec.conflict_at = me.path.lane_at(me.s_m + e.ego_distance_m)  # about this pair
+            if rec.partner == e.other_id:
+                if e.ego_distance_m < 0 and gid not in rec.crossed:
+                    rec.crossed[gid] = d.time_s
+                if e.other_distance_m < 0 and e.other_id not in rec.crossed:
+                    rec.crossed[e.other_id] = d.time_s
+            if gone:
+                continue
+            o = snap.vehicles.get(e.other_id)
+            if o is not None:
+                rec.min_dist_m = min(rec.min_dist_m, math.hypot(me.pose[0] - o.pose[0],
+                                                                me.pose[1] - o.pose[1]) / k)
+        if rec.conflict_at is not None and gid not in rec.crossed and me.path is not None:
+            off = me.path.offset_of(rec.conflict_at[0])
+            if off is None or me.s_m > off + rec.conflict_at[1]:
+                rec.crossed[gid] = d.time_s  # also when the partner has gone
+        rec.decision_us.append(d.decision_us)
+        rec.speed_sum += me.speed_mps / k
+        rec.steps += 1
+
+    def _finish(self, vid: str, t_end: float) -> None:
+        rec = self._records.pop(vid)
+        lat = summarise_latency(rec.decision_us)
+        if rec.crossed:
+            first_t = min(rec.crossed.values())
+            crossed_first = "+".join(sorted(v for v, tt in rec.crossed.items() if tt == first_t))
+        else:
+            crossed_first = "none"
+        s = VehicleSummary(
+            vehicle=vid, controller=rec.controller, role=rec.role,
+            min_distance_m=rec.min_dist_m if rec.min_dist_m < math.inf else math.nan,
+            avg_speed_mps=rec.speed_sum / rec.steps if rec.steps else math.nan,
+            decisions=lat.decisions, decision_mean_us=lat.mean_us, decision_p95_us=lat.p95_us,
+            decision_max_us=lat.max_us, collision=rec.collision, crossed_first=crossed_first,
+            clear_time_s=rec.crossed.get(vid, math.nan), sim_end_s=t_end)
+        self.summaries.append(s)
+        if self._on_done:
+            self._on_done(s)
+
+
+class TraceRecorder:
+    """One :class:`~gt_plugin.measure.trace.TraceRow` per vehicle per snapshot, to ``on_row``.
+
+    Game vehicles: ``distance_m`` to the nearest conflict point it played for, the commanded
+    acceleration and the decision time; other vehicles: ``distance_m`` to the nearest conflict
+    point a game vehicle played with them for (NaN if none), their own acceleration.
+    """
+
+    def __init__(self, on_row: Callable[[TraceRow], None]) -> None:
+        self._on_row = on_row
+
+    def step(self, snap: StepSnapshot) -> bool:
+        k, t = snap.scale, snap.time_s
+        last: dict[str, DecisionSample] = {}
+        for d in snap.decisions:
+            last[d.vehicle_id] = d
+        bg_dist: dict[str, float] = {}
+        for gid, d in last.items():
+            me = snap.vehicles.get(gid)
+            if me is None:
+                continue
+            near = d.decision.nearest_m
+            self._on_row(TraceRow(t, gid, True, near / k if math.isfinite(near) else math.nan,
+                                  me.speed_mps / k, d.accel_mps2 / k, d.decision_us))
+            played = set(d.decision.partners)
+            for e in d.view.encounters:
+                if e.other_id in played and e.other_id not in last:
+                    bg_dist[e.other_id] = min(bg_dist.get(e.other_id, math.inf),
+                                              e.other_distance_m / k)
+        for vid, v in snap.vehicles.items():
+            if vid not in last:
+                self._on_row(TraceRow(t, vid, v.controlled, bg_dist.get(vid, math.nan),
+                                      v.speed_mps / k, v.accel_mps2 / k, math.nan))
+        return True
+
+    def cleanup(self, time_s: float) -> None:
+        pass
