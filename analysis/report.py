@@ -21,13 +21,14 @@ from typing import Sequence
 
 import pandas as pd
 
-from gt_plugin.trace import RESULT_COLUMNS, TRACE_COLUMNS  # column lists only
+from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS  # column lists only
+from gt_plugin.stages import STAGE_NAMES  # names only: the registry imports no stage
 
 __all__ = ["main", "load_results", "NotAResultsFile"]
 
 PAPER = Path(__file__).resolve().parent / "paper"
 HARDWARE_ONLY_IDS = {"3A", "3B", "4E"}  # case ids that exist in Table II only
-STAGE_ORDER = ("ideal", "sumo", "hil")
+STAGE_ORDER = STAGE_NAMES
 
 
 class NotAResultsFile(Exception):

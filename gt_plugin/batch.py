@@ -18,7 +18,6 @@ import csv
 import math
 import os
 import sys
-import tempfile
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -27,16 +26,17 @@ from typing import IO, Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
+from gt_plugin.cli import UserError, check_output_path, fail
+from gt_plugin.data import ShippedDataError, scenario_path
 from gt_plugin.game import warm_up
-from gt_plugin.ideal import PairResult, simulate_pair
-from gt_plugin.scenario import CaseSpec, ScenarioError, build_controller, load_cases
-from gt_plugin.trace import RESULT_COLUMNS, TRACE_COLUMNS
+from gt_plugin.measure.recorder import PairResult
+from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS
+from gt_plugin.scenario import CaseSpec, ScenarioError, load_cases
+from gt_plugin.stages import LATENCY_SKIP_S, STAGE_NAMES, Stage, StageError, make_stage
 
-__all__ = ["RESULT_COLUMNS", "STAGES", "TrialTask", "trial_seed", "run_trial", "main"]
+__all__ = ["RESULT_COLUMNS", "TrialTask", "trial_seed", "run_trial", "main"]
 
 TIMING_COLUMNS = ("decision_mean_us", "decision_p95_us", "decision_wcet_us")
-STAGES = ("ideal", "sumo", "hil")
-LATENCY_SKIP_S = 2.0  # the paper drops the first 2 s of each trace from its timing figures
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,7 @@ class TrialTask:
     """One trial to run: everything a worker process needs (picklable)."""
 
     case: CaseSpec
-    stage: str
+    stage: Stage
     trial: int
     seed: int
     traces_dir: str | None = None
@@ -59,31 +59,15 @@ def trial_seed(batch_seed: int, trial: int) -> int:
 
 
 def _run_stage(task: TrialTask) -> PairResult:
-    c = task.case
-    warm_up(c.params)  # a worker's first trial must not time the kernel cache load
-    if task.stage == "ideal":
-        return simulate_pair(build_controller(c.ego, c.params), build_controller(c.obstacle, c.params),
-                             c.ego.initial_state, c.obstacle.initial_state, c.duration_s,
-                             c.params.dt_s, c.params.crossing_angle_rad,
-                             latency_skip_s=LATENCY_SKIP_S)
-    if task.stage == "sumo":
-        from gt_plugin.sumo.cases import run_case_in_sumo
-
-        with tempfile.TemporaryDirectory(prefix="gt_batch_") as work:
-            return run_case_in_sumo(c, Path(work), seed=task.seed, latency_skip_s=LATENCY_SKIP_S)
-    if task.stage == "hil":
-        from hil_bridge.cases import run_case_on_hil
-
-        with tempfile.TemporaryDirectory(prefix="gt_batch_") as work:
-            return run_case_on_hil(c, Path(work), seed=task.seed, latency_skip_s=LATENCY_SKIP_S)
-    raise ValueError(f"unknown stage {task.stage!r}")
+    warm_up(task.case.params)  # a worker's first trial must not time the kernel cache load
+    return task.stage.run_case(task.case, task.seed, LATENCY_SKIP_S)
 
 
 def run_trial(task: TrialTask) -> dict[str, str]:
     """Run one trial and return its CSV row (strings); an exception becomes the ``error`` field."""
     c = task.case
     row = {
-        "scenario": c.id, "stage": task.stage, "trial": str(task.trial), "seed": str(task.seed),
+        "scenario": c.id, "stage": task.stage.name, "trial": str(task.trial), "seed": str(task.seed),
         "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
         "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
         "expected_outcome": c.expected_outcome,
@@ -109,7 +93,7 @@ def run_trial(task: TrialTask) -> dict[str, str]:
     })
     if task.traces_dir:
         _write_trace(Path(task.traces_dir) / task.scenario_stem
-                     / trace_name(c.id, task.stage, task.trial), result, task.timing)
+                     / trace_name(c.id, task.stage.name, task.trial), result, task.timing)
     return row
 
 
@@ -118,7 +102,7 @@ def error_row(task: TrialTask, exc: BaseException) -> dict[str, str]:
     c = task.case
     row = {k: "" for k in RESULT_COLUMNS}
     row.update({
-        "scenario": c.id, "stage": task.stage, "trial": str(task.trial), "seed": str(task.seed),
+        "scenario": c.id, "stage": task.stage.name, "trial": str(task.trial), "seed": str(task.seed),
         "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
         "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
         "expected_outcome": c.expected_outcome,
@@ -272,18 +256,27 @@ def _existing(path: Path, batch_seed: int) -> tuple[set[tuple[str, str, str]], i
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m gt_plugin.batch",
-                                 description="Run a scenario matrix on one stage, N trials each.")
-    ap.add_argument("scenarios", type=Path)
-    ap.add_argument("--stage", choices=STAGES, required=True)
+                                 description="Run a scenario matrix on one stage, N trials each; "
+                                             "one CSV row per trial.")
+    ap.add_argument("scenarios",
+                    help="a scenario TOML file, or the name of a shipped matrix "
+                         "(paper_simulation: Table I; paper_hardware: Table II)")
+    ap.add_argument("--stage", choices=STAGE_NAMES, required=True,
+                    help="ideal: the controller's kinematic model; sumo: the shipped SUMO "
+                         "intersection; hil: SUMO with the game cars as simulated QCar 2s")
     ap.add_argument("--trials", type=int, default=1, help="trials per case (the paper: 100)")
-    ap.add_argument("--only", help="comma-separated case ids")
-    ap.add_argument("--seed", type=int, default=0, help="batch seed (trial seeds derive from it)")
+    ap.add_argument("--only", help="comma-separated case ids to run (default: every case)")
+    ap.add_argument("--seed", type=int, default=0,
+                    help="batch seed; trial k uses SeedSequence([seed, k]) (default 0)")
     ap.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 1)),
-                    help="local worker processes")
+                    help="local worker processes (default: the number of cores)")
     ap.add_argument("--output", type=Path, help="results CSV (default: standard output)")
-    ap.add_argument("--traces", type=Path, help="folder for each trial's per-step trace")
-    ap.add_argument("--resume", action="store_true", help="skip the rows already in --output")
-    ap.add_argument("--scheduler", help="address of a running Dask distributed scheduler")
+    ap.add_argument("--traces", type=Path,
+                    help="folder for each trial's per-step trace, in TRACES/<scenario>/")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the rows already in --output and run only the missing trials")
+    ap.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run the trials on a running Dask distributed scheduler instead")
     ap.add_argument("--no-timing", action="store_true",
                     help="leave the wall-clock latency columns empty (byte-identical reruns)")
     return ap
@@ -294,9 +287,8 @@ def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = No
     args = _parser().parse_args(argv)
     try:
         return _run(args, progress_stream or sys.stderr)
-    except (UsageError, ScenarioError) as exc:
-        print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 2
+    except (UsageError, UserError, ScenarioError, ShippedDataError, StageError) as exc:
+        return fail(exc)
 
 
 def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
@@ -306,19 +298,23 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
         raise UsageError(f"--workers {args.workers}: must be >= 1")
     if args.resume and not args.output:
         raise UsageError("--resume needs --output")
-    cases = load_cases(args.scenarios)
+    check_output_path(args.output, "--output")
+    check_output_path(args.traces, "--traces", folder=True)
+    scenarios = scenario_path(args.scenarios)
+    stage = make_stage(args.stage)
+    cases = load_cases(scenarios)
     if args.only:
         wanted = [x.strip() for x in args.only.split(",") if x.strip()]
         known = {c.id for c in cases}
         unknown = [w for w in wanted if w not in known]
         if unknown:
-            raise UsageError(f"--only: no case {', '.join(unknown)} in {args.scenarios} "
+            raise UsageError(f"--only: no case {', '.join(unknown)} in {scenarios} "
                              f"(it has {', '.join(sorted(known))})")
         cases = [c for c in cases if c.id in wanted]
     done, failed_before = _existing(args.output, args.seed) if args.resume else (set(), 0)
-    tasks = [TrialTask(c, args.stage, k, trial_seed(args.seed, k),
+    tasks = [TrialTask(c, stage, k, trial_seed(args.seed, k),
                        str(args.traces) if args.traces else None, not args.no_timing,
-                       args.scenarios.stem)
+                       scenarios.stem)
              for c in cases for k in range(args.trials)
              if (c.id, args.stage, str(k)) not in done]
     out: IO[str]

@@ -1,7 +1,9 @@
-"""``python -m gt_plugin.run CONFIG.sumocfg``: SUMO with game-theoretic vehicles in the loop.
+"""``python -m gt_plugin.run [CONFIG.sumocfg]``: SUMO with game-theoretic vehicles in the loop.
 
-Exit codes: 0 done (collisions are results, reported, not errors), 2 bad input. User errors print
-one line on stderr and no traceback; rows already written are kept.
+With no configuration it runs the shipped demonstration (the paper's case 2A pair and two
+background cars on the shipped intersection). Exit codes: 0 done (collisions are results, reported,
+not errors), 2 bad input. User errors print one line on stderr and no traceback; rows already
+written are kept.
 """
 
 from __future__ import annotations
@@ -9,22 +11,21 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import sys
 from pathlib import Path
 from typing import IO, Sequence
 
+from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.data import shipped_demo
 from gt_plugin.game import GameParams
+from gt_plugin.geometry import PathError
+from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
+from gt_plugin.measure.listener import StepListener
+from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS, TraceRow
+from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
-from gt_plugin.sumo.loop import SUMMARY_COLUMNS, LoopOptions, VehicleSummary, run_loop
-from gt_plugin.trace import TRACE_COLUMNS, TraceRow
-from gt_plugin.sumo.paths import PathError
-from gt_plugin.sumo.specs import SpecError, scan_route_files
+from gt_plugin.sumo.loop import LoopOptions, run_loop
 
-__all__ = ["main", "split_sumo_args"]
-
-
-class UserError(Exception):
-    """Bad input: printed as one line, exit code 2."""
+__all__ = ["main"]
 
 
 def _fmt(x: object) -> str:
@@ -41,7 +42,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Run a SUMO configuration with game-theoretic (Nash / Stackelberg) vehicles. "
                     "Vehicles carrying <param key=\"gt.controller\" .../> are game-controlled.",
         epilog="Options after '--' go to SUMO unchanged, e.g. -- --fcd-output fcd.xml")
-    ap.add_argument("config", help="the .sumocfg file")
+    ap.add_argument("config", nargs="?", type=Path,
+                    help="the .sumocfg file (default: the shipped demonstration)")
     ap.add_argument("--output", type=Path, help="append one row per game vehicle to this CSV")
     ap.add_argument("--trace", type=Path, help="write one row per vehicle per step to this CSV")
     ap.add_argument("--seed", type=int, help="SUMO's random seed")
@@ -51,15 +53,6 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
-def split_sumo_args(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
-    """(our arguments, SUMO's): everything after the first ``--`` goes to SUMO unchanged."""
-    args = list(sys.argv[1:] if argv is None else argv)
-    if "--" in args:
-        k = args.index("--")
-        return args[:k], args[k + 1:]
-    return args, []
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args_in, extra = split_sumo_args(argv)
@@ -67,9 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _run(args, extra)
     except UserError as exc:
-        one_line = " ".join(str(exc).split())  # SUMO's messages may span lines
-        print(f"error: {one_line}", file=sys.stderr)
-        return 2
+        return fail(exc)
 
 
 def _run(args: argparse.Namespace, extra: list[str]) -> int:
@@ -77,9 +68,11 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(f"--scale {args.scale}: must be a finite number > 0")
     if args.end is not None and not (args.end > 0 and math.isfinite(args.end)):
         raise UserError(f"--end {args.end}: must be a finite number > 0")
+    check_output_path(args.output, "--output")
+    check_output_path(args.trace, "--trace")
     base = GameParams()
     try:
-        cfg = read_config(args.config)
+        cfg = read_config(args.config if args.config is not None else shipped_demo())
         scan_route_files(cfg.route_files, base)
     except (SumoConfigError, SpecError) as exc:
         raise UserError(str(exc)) from None
@@ -98,17 +91,24 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
     trace_f: IO[str] | None = None
     out_f: IO[str] | None = None
-    summaries: list[VehicleSummary] = []
+    fleet: FleetRecorder | None = None
     try:
         step = world.step_length_s()
         if abs(step - base.dt_s) > 1e-9:
             raise UserError(f"{cfg.path}: step length {step} s, but the controllers decide every "
                             f"dt_s = {base.dt_s} s; set <step-length value=\"{base.dt_s}\"/>")
-        trace_w = None
+        listeners: list[StepListener] = []
         if args.trace:
             trace_f = open(args.trace, "w", newline="", encoding="utf-8")
             trace_w = csv.writer(trace_f)
             trace_w.writerow(TRACE_COLUMNS)
+
+            def on_row(r: TraceRow) -> None:
+                trace_w.writerow([_fmt(r.time_s), r.vehicle, _fmt(r.controlled),
+                                  _fmt(r.distance_m), _fmt(r.speed_mps), _fmt(r.accel_mps2),
+                                  _fmt(r.decision_us)])
+
+            listeners.append(TraceRecorder(on_row))
         out_w = None
         if args.output:
             new = not args.output.exists() or args.output.stat().st_size == 0
@@ -117,30 +117,24 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
             if new:
                 out_w.writerow(SUMMARY_COLUMNS)
 
-        def on_trace(r: TraceRow) -> None:
-            assert trace_w is not None
-            trace_w.writerow([_fmt(r.time_s), r.vehicle, _fmt(r.controlled), _fmt(r.distance_m),
-                              _fmt(r.speed_mps), _fmt(r.accel_mps2), _fmt(r.decision_us)])
-
         def on_done(s: VehicleSummary) -> None:
-            summaries.append(s)
-            if out_w is not None:
+            if out_w is not None and out_f is not None:
                 out_w.writerow([str(cfg.path)] + [_fmt(getattr(s, c)) for c in SUMMARY_COLUMNS[1:]])
-                assert out_f is not None
                 out_f.flush()  # a failure later loses nothing already finished
 
+        fleet = FleetRecorder(on_done)
+        listeners.append(fleet)
         try:
-            run_loop(world, LoopOptions(scale=args.scale, params=base, end_s=args.end),
-                     on_trace if trace_w else None, on_done)
+            end_t = run_loop(world, LoopOptions(scale=args.scale, params=base, end_s=args.end),
+                             listeners)
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
     finally:
         for f in (trace_f, out_f):
             if f is not None:
                 f.close()
-        end_t = world.time_s()
         world.close()
-    _print_summary(cfg.path, end_t, summaries)
+    _print_summary(cfg.path, end_t, fleet.summaries)
     return 0
 
 

@@ -10,13 +10,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.sumo.paths import Conflict, PathError, build_path, find_conflict
+from gt_plugin.geometry import Conflict, PathError, build_path, find_conflict
+from gt_plugin.geometry import Path as LanePath
 
 __all__ = ["NetLanes", "Placement", "place_pair"]
 
 
 class NetLanes:
-    """The :class:`gt_plugin.sumo.paths.LaneSource` protocol over a network file."""
+    """The :class:`gt_plugin.geometry.LaneSource` protocol over a network file (one parse)."""
 
     def __init__(self, net_file: str | Path) -> None:
         import sumolib
@@ -45,11 +46,14 @@ class NetLanes:
 
 @dataclass(frozen=True)
 class Placement:
-    """Departure positions (front bumper, on each route's first lane) and the conflict used."""
+    """Departure positions (front bumper, on each route's first lane), the conflict used, and the
+    two paths from the routes' first lanes."""
 
     depart_pos_a_m: float
     depart_pos_b_m: float
     conflict: Conflict
+    path_a: LanePath
+    path_b: LanePath
 
 
 def place_pair(lanes: NetLanes, route_a: Sequence[str], route_b: Sequence[str],
@@ -78,4 +82,4 @@ def place_pair(lanes: NetLanes, route_a: Sequence[str], route_b: Sequence[str],
             raise PathError(f"a centre {d} m before the conflict puts the front at {front:.2f} m, "
                             f"off the first lane {path.lanes[0]!r} (0 .. {first_len:.2f} m)")
         out.append(front)
-    return Placement(out[0], out[1], c)
+    return Placement(out[0], out[1], c, pa, pb)

@@ -1,7 +1,9 @@
 """The ideal stage: two vehicles in the controller's own kinematic model (the paper's MATLAB stage).
 
 Each vehicle runs its own controller with itself as ego, from the true current states, and both
-move by the model's Euler update ``v <- max(v + u dt, 0); d <- d - v dt``. No noise, no lag.
+move by the model's Euler update ``v <- max(v + u dt, 0); d <- d - v dt``. No noise, no lag. The
+pair plays its game at every step from start to end, as the paper's simulation does: there is no
+network, so no vehicle ever leaves the game.
 """
 
 from __future__ import annotations
@@ -9,23 +11,15 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, ClassVar
 
-from gt_plugin.controllers import Controller
+from gt_plugin.control import Controller, Partner
 from gt_plugin.game import VehicleState
-from gt_plugin.game.model import separation_m
-from gt_plugin.geometry import QCAR2_BODY, Body, footprints_overlap, pose
-from gt_plugin.metrics import PairMetrics, pair_metrics
-from gt_plugin.trace import TRACE_COLUMNS, TraceRow
+from gt_plugin.geometry import QCAR2_BODY, Body, pose
+from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
+from gt_plugin.scenario import CaseSpec, build_controller
 
-__all__ = ["TraceRow", "PairResult", "simulate_pair", "TRACE_COLUMNS"]
-
-@dataclass(frozen=True)
-class PairResult:
-    """A run's per-step trace and its metrics."""
-
-    trace: tuple[TraceRow, ...]
-    metrics: PairMetrics
+__all__ = ["IdealStage", "simulate_pair"]
 
 
 def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
@@ -61,38 +55,44 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
         no action) and ``metrics`` the Table I figures.
     """
     steps = int(round(duration_s / dt_s))
-    cos_a = math.cos(crossing_angle_rad)
     states = [ego_init, obstacle_init]
     ctrls = (ego, obstacle)
-    names = ("ego", "obstacle")
     angles = (0.0, crossing_angle_rad)
-    rows: list[TraceRow] = []
-    min_sep = math.inf
-    collision_t = math.nan
+    rec = PairRecorder(body, body)
     for k in range(steps + 1):
         t = round(k * dt_s, 9)
-        d1, d2 = states[0].distance_m, states[1].distance_m
-        min_sep = min(min_sep, separation_m(d1, d2, cos_a))
-        if math.isnan(collision_t) and footprints_overlap(pose(d1, angles[0]), body,
-                                                          pose(d2, angles[1]), body):
-            collision_t = t
+        rec.poses(t, pose(states[0].distance_m, angles[0]), pose(states[1].distance_m, angles[1]))
         if k == steps:
             for i in (0, 1):
-                rows.append(TraceRow(t, names[i], ctrls[i].is_game, states[i].distance_m,
-                                     states[i].speed_mps, math.nan, math.nan))
+                rec.vehicle(t, PAIR_NAMES[i], ctrls[i].is_game, states[i].distance_m,
+                            states[i].speed_mps)
             break
         accels = [0.0, 0.0]
         for i in (0, 1):
             me, other = states[i], states[1 - i]
             t0 = clock_ns()
-            accels[i] = float(ctrls[i].decide(me, other))
+            accels[i] = float(ctrls[i].decide(me, (Partner(me.distance_m, other,
+                                                           crossing_angle_rad),)))
             elapsed_us = (clock_ns() - t0) / 1000.0 if ctrls[i].is_game else math.nan
-            rows.append(TraceRow(t, names[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
-                                 accels[i], elapsed_us))
+            rec.vehicle(t, PAIR_NAMES[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
+                        accels[i], elapsed_us)
         new = []
         for i in (0, 1):
             v = max(states[i].speed_mps + accels[i] * dt_s, 0.0)
             new.append(VehicleState(states[i].distance_m - v * dt_s, v))
         states = new
-    metrics = pair_metrics(rows, min_sep, collision_t, latency_skip_s)
-    return PairResult(tuple(rows), metrics)
+    return rec.result(latency_skip_s)
+
+
+@dataclass(frozen=True)
+class IdealStage:
+    """The ideal stage of the batch: no options (deterministic; the seed is not used)."""
+
+    name: ClassVar[str] = "ideal"
+
+    def run_case(self, case: CaseSpec, seed: int, latency_skip_s: float = 0.0) -> PairResult:
+        """One trial of ``case`` in the kinematic model."""
+        p = case.params
+        return simulate_pair(build_controller(case.ego, p), build_controller(case.obstacle, p),
+                             case.ego.initial_state, case.obstacle.initial_state, case.duration_s,
+                             p.dt_s, p.crossing_angle_rad, latency_skip_s=latency_skip_s)

@@ -1,0 +1,60 @@
+"""What every command line shares: SUMO's pass-through options, one-line user errors, output paths.
+
+A user error is printed as one line on stderr (``error: ...``) with exit code 2 and no traceback.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Sequence
+
+__all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail"]
+
+
+class UserError(Exception):
+    """Bad input: printed as one line, exit code 2."""
+
+
+def one_line(exc: BaseException | str) -> str:
+    """The message on one line (SUMO's messages may span lines)."""
+    return " ".join(str(exc).split())
+
+
+def fail(exc: BaseException | str) -> int:
+    """Print a user error as one line on stderr; returns the exit code 2."""
+    print(f"error: {one_line(exc)}", file=sys.stderr)
+    return 2
+
+
+def split_sumo_args(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
+    """(our arguments, SUMO's): everything after the first ``--`` goes to SUMO unchanged."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if "--" in args:
+        k = args.index("--")
+        return args[:k], args[k + 1:]
+    return args, []
+
+
+def check_output_path(path: Path | None, flag: str, folder: bool = False) -> None:
+    """An output the command will write must have a folder to go in that it may write.
+
+    ``folder``: the path is itself a folder the command creates (its parent must exist).
+
+    Raises
+    ------
+    UserError
+        Naming the option, the path and what is wrong.
+    """
+    if path is None:
+        return
+    if folder and path.exists() and not path.is_dir():
+        raise UserError(f"{flag} {path}: exists and is not a folder")
+    if not folder and path.is_dir():
+        raise UserError(f"{flag} {path}: is a folder, not a file")
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        raise UserError(f"{flag} {path}: the folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise UserError(f"{flag} {path}: the folder {parent} is not writable")

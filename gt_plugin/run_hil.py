@@ -1,0 +1,136 @@
+"""``python -m hil_bridge.run [CONFIG.sumocfg]``: the SUMO world with its game vehicles as QCar 2s.
+
+(The command keeps its name in ``hil_bridge``; the code lives here, with the other command lines.)
+
+Every ``gt.controller`` vehicle becomes a simulated QCar 2 running its own 100 Hz loop (or, with
+``--pal VEHICLE --realtime``, Quanser's real car through ``pal``). Default: as fast as possible and
+deterministic per seed; ``--realtime`` paces the loop by the wall clock and reports the jitter.
+
+Exit codes: 0 done, 2 bad input (one line on stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+from dataclasses import replace
+from pathlib import Path
+from typing import Sequence
+
+from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.data import shipped_demo
+from gt_plugin.game import GameParams
+from gt_plugin.geometry import PathError
+from gt_plugin.specs import SpecError, scan_route_files
+from gt_plugin.stages.hil_loop import HilRun, run_hil
+from gt_plugin.sumo.config import SumoConfigError, read_config
+from hil_bridge import FAULT_KINDS, HilParams, PalQCar2, QCarUnavailableError, SimulatedQCar2
+from hil_bridge.protocol import QCar2
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m hil_bridge.run", description=__doc__.split("\n")[0],
+                                 epilog="Options after '--' go to SUMO unchanged.")
+    ap.add_argument("config", nargs="?", type=Path,
+                    help="the .sumocfg file (default: the shipped demonstration)")
+    ap.add_argument("--seed", type=int, default=0, help="seeds plants, noise, phases (default 0)")
+    ap.add_argument("--end", type=float, help="simulation end [s] (default: the config's)")
+    ap.add_argument("--realtime", action="store_true",
+                    help="pace the 100 Hz loops by the wall clock, enforce deadlines, report jitter")
+    ap.add_argument("--noise", type=float, default=1.0,
+                    help="multiply every sensing error (0: exact sensing)")
+    ap.add_argument("--latency-ms", type=float, help="latency of the other vehicles' states")
+    ap.add_argument("--jitter-ms", type=float, default=0.0, help="std of each tick's timing jitter")
+    ap.add_argument("--pal", metavar="VEHICLE",
+                    help="drive this vehicle with Quanser's real QCar (needs pal and --realtime)")
+    ap.add_argument("--faults", type=Path, help="write every watchdog fault to this CSV")
+    return ap
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    args_in, extra = split_sumo_args(argv)
+    args = _parser().parse_args(args_in)
+    try:
+        run = _run(args, extra)
+    except (UserError, SumoConfigError, SpecError, PathError, QCarUnavailableError) as exc:
+        return fail(exc)
+    _print(run, args.realtime)
+    return 0
+
+
+def _params(args: argparse.Namespace) -> HilParams:
+    for name in ("noise", "jitter_ms"):
+        v = getattr(args, name)
+        if not (math.isfinite(v) and v >= 0):
+            raise UserError(f"--{name.replace('_', '-')} {v}: must be a finite number >= 0")
+    p = HilParams(realtime=args.realtime, jitter_s=args.jitter_ms / 1000.0).with_noise(args.noise)
+    if args.latency_ms is not None:
+        if not (math.isfinite(args.latency_ms) and args.latency_ms >= 0):
+            raise UserError(f"--latency-ms {args.latency_ms}: must be a finite number >= 0")
+        p = p.with_latency(args.latency_ms / 1000.0)
+    if args.realtime:
+        p = replace(p, watchdog=replace(p.watchdog, enforce_deadline=True))
+    return p
+
+
+def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
+    if args.pal and not args.realtime:
+        raise UserError("--pal drives a real car: it needs --realtime")
+    params = _params(args)
+    check_output_path(args.faults, "--faults")
+    cfg = read_config(args.config if args.config is not None else shipped_demo())
+    scan_route_files(cfg.route_files, GameParams())
+
+    from gt_plugin.sumo.world import SumoStartError, SumoWorld, sumo_binary_env
+
+    def make_car(vid: str, seed: int) -> QCar2:
+        if vid == args.pal:
+            return PalQCar2(pwm_limit=params.pi.limit)
+        return SimulatedQCar2(seed=seed, drivetrain=params.drivetrain, sensors=params.sensors,
+                              pwm_limit=params.pi.limit)
+
+    sumo_binary_env()
+    sumo_args = ["--collision.check-junctions", "true", "--seed", str(args.seed)]
+    try:
+        world = SumoWorld(cfg.path, sumo_args + extra)
+    except SumoStartError as exc:
+        raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
+    try:
+        end = args.end if args.end is not None else world.end_time_s()
+        if not (end and end > 0):
+            raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
+        run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car)
+    finally:
+        world.close()
+    if args.faults:
+        with open(args.faults, "w", newline="", encoding="utf-8") as f:
+            w = csv.writer(f)
+            w.writerow(("time_s", "vehicle", "kind", "acted", "detail"))
+            for car in run.cars:
+                for flt in car.faults:
+                    w.writerow((f"{flt.time_s:.4f}", flt.vehicle, flt.kind, int(flt.acted),
+                                flt.detail))
+    return run
+
+
+def _print(run: HilRun, realtime: bool) -> None:
+    print(f"hil: {len(run.cars)} QCar(s); timing per 10 ms control step after the first 2 s")
+    print(f"  {'vehicle':14s} {'controller':11s} {'role':8s} {'steps':>6s} {'mean_ms':>8s} "
+          f"{'wcet_ms':>8s}  faults")
+    for c in run.cars:
+        counts = {k: sum(1 for f in c.faults if f.kind == k) for k in FAULT_KINDS}
+        faults = ", ".join(f"{k} {n}" for k, n in counts.items() if n) or "none"
+        print(f"  {c.vehicle:14s} {c.controller:11s} {c.role:8s} {c.control_steps:6d} "
+              f"{c.latency.mean_us / 1000:8.4f} {c.latency.max_us / 1000:8.4f}  {faults}")
+    if realtime:
+        j = run.jitter_us
+        print(f"  wake-up jitter: mean {j.mean_us:.0f} us, p95 {j.p95_us:.0f} us, "
+              f"max {j.max_us:.0f} us over {j.decisions} ticks")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
