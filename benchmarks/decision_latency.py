@@ -7,7 +7,7 @@ literal Algorithms 1-2 on fewer states, and the ratio of medians. Then the p95 o
 actually taken in the Table I runs (ideal stage, as the paper reports it), and the one-off compile
 cost, cold (empty cache) and warm (cache on disk), each in a fresh process.
 
-    python benchmarks/decision_latency.py [--states 10000] [--reference-states 300]
+    python -m benchmarks.decision_latency [--states 10000] [--reference-states 300]
 """
 
 from __future__ import annotations
@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from gt_plugin.data import scenario_path
 from gt_plugin.game import (GameParams, VehicleState, nash_action, reference_nash,
                             reference_stackelberg, stackelberg_action)
 
-ROOT = Path(__file__).resolve().parents[1]
+
 
 
 def random_states(n: int, seed: int) -> list[tuple[VehicleState, VehicleState]]:
@@ -63,11 +64,11 @@ def compile_cost() -> tuple[float, float]:
 
 
 def table1_p95() -> list[tuple[str, float, int]]:
-    from gt_plugin.ideal import simulate_pair
+    from gt_plugin.stages.ideal import simulate_pair
     from gt_plugin.scenario import build_controller, load_cases
 
     out = []
-    for c in load_cases(ROOT / "scenarios" / "paper_simulation.toml"):
+    for c in load_cases(scenario_path("paper_simulation")):
         r = simulate_pair(build_controller(c.ego, c.params), build_controller(c.obstacle, c.params),
                           c.ego.initial_state, c.obstacle.initial_state, c.duration_s)
         out.append((c.id, r.metrics.ego_latency.p95_us, r.metrics.ego_latency.decisions))

@@ -6,7 +6,7 @@ Runs the shipped configuration (two game vehicles, two background vehicles), in 
 Each is repeated; prints per-step median / p95 / max of each, the ratio of medians, and the whole
 run (start to close) of each. Start-up (imports, kernel cache load) is paid once before timing.
 
-    python benchmarks/sumo_overhead.py [--repeats 10] [--config sumo_net/net.sumocfg]
+    python -m benchmarks.sumo_overhead [--repeats 10] [--config CONFIG.sumocfg]
 """
 
 from __future__ import annotations
@@ -17,11 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
+from gt_plugin.data import shipped_demo
 from gt_plugin.game import GameParams, warm_up
+from gt_plugin.measure.fleet import FleetRecorder
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 
-ROOT = Path(__file__).resolve().parents[1]
 ARGS = ["--collision.check-junctions", "true"]
 
 
@@ -52,11 +53,12 @@ def bare(config: Path) -> tuple[np.ndarray, float]:
 def plugin(config: Path) -> tuple[np.ndarray, float, int]:
     t0 = time.perf_counter_ns()
     w = TimedWorld(config, ARGS)
-    summaries = run_loop(w, LoopOptions())
+    fleet = FleetRecorder()
+    run_loop(w, LoopOptions(), [fleet])
     w.marks.append(time.perf_counter_ns())
     w.close()
     total = (time.perf_counter_ns() - t0) / 1e6
-    return np.diff(w.marks) / 1000.0, total, len(summaries)
+    return np.diff(w.marks) / 1000.0, total, len(fleet.summaries)
 
 
 def stats(a: np.ndarray) -> str:
@@ -65,8 +67,9 @@ def stats(a: np.ndarray) -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description="plugin loop overhead per SUMO step")
-    ap.add_argument("--config", type=Path, default=ROOT / "sumo_net" / "net.sumocfg")
-    ap.add_argument("--repeats", type=int, default=10)
+    ap.add_argument("--config", type=Path, default=shipped_demo(),
+                    help="the configuration (default: the shipped demonstration)")
+    ap.add_argument("--repeats", type=int, default=10, help="runs of each (default 10)")
     args = ap.parse_args()
     sumo_binary_env()
     t = time.perf_counter()

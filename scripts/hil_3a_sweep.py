@@ -4,41 +4,34 @@ Noise: every sensing error (tach noise, odometry scale error, link noise) times 
 default latency. Latency: the other car's state delay, at the default noise. Default actuation
 (first-order drivetrain, PI) throughout. Also 1A, whose deadlock the same errors can break.
 
-    python scripts/hil_3a_sweep.py --trials 40 --workers 2 > docs/sweep_3a.txt
+    python -m scripts.hil_3a_sweep --trials 40 --workers 2 > docs/results/sweep_3a.txt
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
-import dataclasses
-import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from gt_plugin.scenario import load_cases  # noqa: E402
-from hil_bridge.cases import run_case_on_hil  # noqa: E402
-from hil_bridge.loop import HilParams  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
+from gt_plugin.data import scenario_path
+from gt_plugin.scenario import load_cases
+from gt_plugin.stages.hil import run_case_on_hil
+from hil_bridge import HilParams
 NOISE = (0.0, 0.5, 1.0, 2.0, 4.0)
 LATENCY_MS = (0.0, 25.0, 50.0, 100.0)
 
 
 def _params(noise: float, latency_ms: float | None) -> HilParams:
     p = HilParams().with_noise(noise)
-    if latency_ms is not None:
-        p = dataclasses.replace(p, link=dataclasses.replace(p.link, latency_s=latency_ms / 1000))
-    return p
+    return p if latency_ms is None else p.with_latency(latency_ms / 1000)
 
 
 def _one(args: tuple) -> tuple:
     label, case, seed, noise, latency_ms = args
     with tempfile.TemporaryDirectory() as work:
-        r = run_case_on_hil(case, Path(work), seed=seed, params=_params(noise, latency_ms))
+        r, _ = run_case_on_hil(case, Path(work), seed=seed, params=_params(noise, latency_ms))
     return label, case.id, r.metrics.outcome
 
 
@@ -47,7 +40,7 @@ def main() -> int:
     ap.add_argument("--trials", type=int, default=40)
     ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args()
-    cases = [c for c in load_cases(ROOT / "scenarios" / "paper_hardware.toml")
+    cases = [c for c in load_cases(scenario_path("paper_hardware"))
              if c.id in ("3A", "1A")]
     default_ms = HilParams().link.latency_s * 1000
     settings = [(f"noise x{n:g}, latency {default_ms:g} ms", n, None) for n in NOISE]

@@ -1,24 +1,22 @@
 """Print Table I as the ideal stage gives it, beside the paper's figures (markdown).
 
-    python scripts/ideal_table1.py [scenarios/paper_simulation.toml]
+    python -m scripts.ideal_table1 [paper_simulation | FILE.toml]
 """
 
 from __future__ import annotations
 
 import csv
 import sys
-from pathlib import Path
 
-from gt_plugin.ideal import simulate_pair
+from analysis.report import PAPER
+from gt_plugin.data import scenario_path
 from gt_plugin.scenario import build_controller, load_cases
-
-ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT / "analysis" / "paper" / "table1_simulation.csv"
+from gt_plugin.stages.ideal import simulate_pair
 
 
 def main(argv: list[str]) -> int:
-    path = argv[0] if argv else ROOT / "scenarios" / "paper_simulation.toml"
-    with open(PAPER, newline="") as f:
+    path = scenario_path(argv[0] if argv else "paper_simulation")
+    with open(PAPER / "table1_simulation.csv", newline="") as f:
         paper = {r["case"]: r for r in csv.DictReader(f)}
     print("| case | min distance m (paper) | ego avg speed m/s (paper) | p95 latency us (paper) "
           "| outcome | paper's behaviour (our reading) | match |")

@@ -4,26 +4,21 @@ The obstacle of ``scenarios/paper_hardware.toml`` cruises at 0.6 m/s and brakes 
 sweeps where it comes to rest (its centre's distance before the conflict point) and prints each
 case's outcome. The paper: 4C and 4D stay stopped (deadlock), the 4E leader goes (ego_first).
 
-    python scripts/obstacle_profile_sweep.py
+    python -m scripts.obstacle_profile_sweep
 """
 
 from __future__ import annotations
 
 import dataclasses
-import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from gt_plugin.ideal import simulate_pair  # noqa: E402
-from gt_plugin.scenario import build_controller, load_cases  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
+from gt_plugin.data import scenario_path
+from gt_plugin.scenario import build_controller, load_cases
+from gt_plugin.stages.ideal import simulate_pair
 STOPS_M = (0.3, 0.35, 0.4, 0.45, 0.46, 0.5, 0.57, 0.6, 0.7, 0.8, 0.9)
 
 
 def main() -> int:
-    cases = [c for c in load_cases(ROOT / "scenarios" / "paper_hardware.toml")
+    cases = [c for c in load_cases(scenario_path("paper_hardware"))
              if c.id in ("4C", "4D", "4E")]
     print("stop distance [m] | " + " | ".join(f"{c.id} (paper {c.expected_outcome})"
                                               for c in cases))
@@ -31,9 +26,9 @@ def main() -> int:
         cells = []
         for c in cases:
             ob = c.obstacle
-            assert ob.decel_mps2 is not None
-            ob = dataclasses.replace(ob, brake_distance_m=stop + ob.speed_mps ** 2
-                                     / (2 * ob.decel_mps2))
+            brake = stop + ob.speed_mps ** 2 / (2 * ob.option("decel_mps2"))
+            opts = tuple((k, brake if k == "brake_distance_m" else v) for k, v in ob.options)
+            ob = dataclasses.replace(ob, options=opts)
             r = simulate_pair(build_controller(c.ego, c.params), build_controller(ob, c.params),
                               c.ego.initial_state, ob.initial_state, c.duration_s)
             cells.append(r.metrics.outcome)

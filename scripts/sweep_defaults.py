@@ -4,7 +4,7 @@ Runs every case of a scenario file (default: scenarios/paper_simulation.toml) on
 for each grid point and prints how many points keep every behaviour, the per-case pass rates, and
 the defaults' own result. The summary in docs/parameters.md was produced by:
 
-    python scripts/sweep_defaults.py --workers 2 > docs/sweep_table1.txt
+    python -m scripts.sweep_defaults --workers 2 > docs/sweep_table1.txt
 
 Case 3 cannot pass as the paper prints it (see docs/parameters.md); it is scored separately.
 """
@@ -19,8 +19,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from gt_plugin.game import GameParams
-from gt_plugin.ideal import simulate_pair
-from gt_plugin.metrics import REST_SPEED_MPS
+from gt_plugin.data import scenario_path
+from gt_plugin.measure.metrics import REST_SPEED_MPS
+from gt_plugin.stages.ideal import simulate_pair
 from gt_plugin.scenario import CaseSpec, build_controller, load_cases
 
 GRID = {
@@ -64,24 +65,28 @@ def neighbours(point: dict, passing: set[tuple]) -> int:
             if 0 <= j < len(values):
                 q = dict(point)
                 q[k] = values[j]
-                count += _key(q) in passing
+                count += point_key(q) in passing
     return count
 
 
-def _key(point: dict) -> tuple:
+def point_key(point: dict) -> tuple:
+    """A grid point as a hashable key (its values in GRID order)."""
     return tuple(point[k] for k in GRID)
 
 
-def _work(args: tuple[dict, str]) -> tuple[dict, dict[str, str]]:
+def run_point(args: tuple[dict, str]) -> tuple[dict, dict[str, str]]:
+    """(point, its outcome per case) for a (point, scenario file) job: a worker's unit of work."""
     point, path = args
     return point, outcomes(point, load_cases(path))
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenarios", nargs="?", default="scenarios/paper_simulation.toml")
+    ap.add_argument("scenarios", nargs="?", default="paper_simulation",
+                    help="scenario file or shipped matrix (default: paper_simulation)")
     ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args(argv)
+    args.scenarios = str(scenario_path(args.scenarios))
     cases = load_cases(args.scenarios)
     expected = {c.id: c.expected_outcome for c in cases}
     keys = list(GRID)
@@ -89,9 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     jobs = [(pt, args.scenarios) for pt in points]
     if args.workers > 1:
         with ProcessPoolExecutor(args.workers) as ex:
-            results = list(ex.map(_work, jobs, chunksize=8))
+            results = list(ex.map(run_point, jobs, chunksize=8))
     else:
-        results = [_work(j) for j in jobs]
+        results = [run_point(j) for j in jobs]
     possible = [cid for cid in expected if cid not in IMPOSSIBLE]
     pass_count = Counter()
     full = []
@@ -118,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
     for cid in sorted(IMPOSSIBLE & set(expected)):
         print(f"case {cid} outcomes over the grid (paper: {expected[cid]}): "
               + ", ".join(f"{k} {v}" for k, v in third.most_common()))
-    passing = {_key(pt) for pt, _ in full}
+    passing = {point_key(pt) for pt, _ in full}
     ranked = sorted(full, key=lambda po: -neighbours(po[0], passing))
     print("points keeping every scored behaviour, most passing grid neighbours first "
           "(of at most 11):")
@@ -136,5 +141,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     raise SystemExit(main())

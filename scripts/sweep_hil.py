@@ -11,9 +11,9 @@
    of trials whose outcome is the paper's. The winner has the best score (ties: more Table I grid
    neighbours).
 
-    python scripts/sweep_hil.py --workers 2 > docs/sweep_table2.txt
+    python -m scripts.sweep_hil --workers 2 > docs/sweep_table2.txt
 
-All with the default sensing model of ``hil_bridge.loop.HilParams``.
+All with the default sensing model of ``hil_bridge.HilParams``.
 """
 
 from __future__ import annotations
@@ -21,21 +21,15 @@ from __future__ import annotations
 import argparse
 import collections
 import dataclasses
-import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from sweep_defaults import GRID, IMPOSSIBLE, _key, _work, neighbours  # noqa: E402
-
-from gt_plugin.scenario import load_cases  # noqa: E402
-from hil_bridge.cases import run_case_on_hil  # noqa: E402
-from hil_bridge.loop import HilParams  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
+from gt_plugin.data import scenario_path
+from gt_plugin.scenario import load_cases
+from gt_plugin.stages.hil import run_case_on_hil
+from hil_bridge import HilParams
+from scripts.sweep_defaults import GRID, IMPOSSIBLE, neighbours, point_key, run_point
 
 
 def _hil(args: tuple) -> tuple[tuple, str, str]:
@@ -43,8 +37,8 @@ def _hil(args: tuple) -> tuple[tuple, str, str]:
     c = dataclasses.replace(case, params=case.params.with_overrides(**point))
     params = HilParams().with_noise(noise[0]) if noise else HilParams()
     with tempfile.TemporaryDirectory() as work:
-        outcome = run_case_on_hil(c, Path(work), seed=seed, params=params).metrics.outcome
-    return _key(point), case.id, outcome
+        outcome = run_case_on_hil(c, Path(work), seed=seed, params=params)[0].metrics.outcome
+    return point_key(point), case.id, outcome
 
 
 def _describe(point: dict) -> str:
@@ -58,36 +52,36 @@ def main() -> int:
     ap.add_argument("--trials", type=int, default=8)
     ap.add_argument("--min-3a", type=float, default=0.25)
     args = ap.parse_args()
-    sim = str(ROOT / "scenarios" / "paper_simulation.toml")
+    sim = str(scenario_path("paper_simulation"))
     sim_cases = load_cases(sim)
     expected1 = {c.id: c.expected_outcome for c in sim_cases}
-    hw_cases = load_cases(ROOT / "scenarios" / "paper_hardware.toml")
+    hw_cases = load_cases(scenario_path("paper_hardware"))
     points = [dict(zip(GRID, vals)) for vals in __import__("itertools").product(*GRID.values())]
     with ProcessPoolExecutor(args.workers) as ex:
-        table1 = list(ex.map(_work, [(p, sim) for p in points], chunksize=8))
+        table1 = list(ex.map(run_point, [(p, sim) for p in points], chunksize=8))
         cands = [p for p, out in table1
                  if all(out[c] == e for c, e in expected1.items() if c not in IMPOSSIBLE)]
-        passing = {_key(p) for p in cands}
+        passing = {point_key(p) for p in cands}
         print(f"Table I (ideal): {len(cands)} of {len(points)} grid points keep all "
               f"{len(expected1) - len(IMPOSSIBLE)} reproducible behaviours")
         c3a = next(c for c in hw_cases if c.id == "3A")
         jobs = [(p, c3a, s) for p in cands for s in range(args.trials)]
         hits = collections.Counter(k for k, _, o in ex.map(_hil, jobs, chunksize=4)
                                    if o == "collision")
-        shortlist = [p for p in cands if hits[_key(p)] >= args.min_3a * args.trials]
+        shortlist = [p for p in cands if hits[point_key(p)] >= args.min_3a * args.trials]
         print(f"hil 3A, {args.trials} seeds each: collision share per candidate: "
-              + ", ".join(f"{hits[_key(p)]}/{args.trials}" for p in cands))
+              + ", ".join(f"{hits[point_key(p)]}/{args.trials}" for p in cands))
         print(f"3A collides in >= {args.min_3a:.0%} of the trials: {len(shortlist)}")
         jobs = [(p, c3a, s, 0.0) for p in shortlist for s in range(args.trials)]
         exact_hits = collections.Counter(k for k, _, o in ex.map(_hil, jobs, chunksize=4)
                                          if o == "collision")
-        shortlist = [p for p in shortlist if exact_hits[_key(p)] == 0]
+        shortlist = [p for p in shortlist if exact_hits[point_key(p)] == 0]
         print(f"... of which 3A never collides with sensing errors off: {len(shortlist)}")
         jobs = [(p, c, s) for p in shortlist for c in hw_cases for s in range(args.trials)]
         results = list(ex.map(_hil, jobs, chunksize=4))
     rows = []
     for p in shortlist:
-        k = _key(p)
+        k = point_key(p)
         shares = {c.id: sum(1 for kk, cid, o in results if kk == k and cid == c.id
                             and o == c.expected_outcome) / args.trials for c in hw_cases}
         outs = {c.id: dict(collections.Counter(o for kk, cid, o in results
