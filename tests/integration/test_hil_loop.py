@@ -8,19 +8,20 @@ import types
 from pathlib import Path
 
 
-from gt_plugin.controllers import NashController
+from gt_plugin.control import NashController
+from gt_plugin.data import scenario_path
 from gt_plugin.scenario import load_cases
-from gt_plugin.sumo.cases import write_case_files
+from gt_plugin.stages.hil import run_case_on_hil
+from gt_plugin.stages.hil_loop import run_hil
+from gt_plugin.sumo.casefiles import SumoCaseSetup, layout_case, write_case_files
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
-from hil_bridge.cases import run_case_on_hil_full
-from hil_bridge.link import LinkParams
-from hil_bridge.loop import HilParams, run_hil
-from hil_bridge.pal_adapter import PalQCar2
-from hil_bridge.plant import SimulatedQCar2
-from hil_bridge.watchdog import WatchdogParams
+from hil_bridge import HilParams, LinkParams, PalQCar2, SimulatedQCar2, WatchdogParams
 
-ROOT = Path(__file__).resolve().parents[2]
-HW = {c.id: c for c in load_cases(ROOT / "scenarios" / "paper_hardware.toml")}
+HW = {c.id: c for c in load_cases(scenario_path("paper_hardware"))}
+
+
+def _case_files(case_id: str, folder: Path) -> Path:
+    return write_case_files(HW[case_id], folder, layout_case(HW[case_id], SumoCaseSetup()))
 
 
 class RecordingCar(SimulatedQCar2):
@@ -43,7 +44,7 @@ class RecordingCar(SimulatedQCar2):
 
 def _run(tmp_path: Path, case_id: str, params: HilParams, cars: dict, seed: int = 0,
          clock_ns=None, end_s: float = 6.0):
-    cfg = write_case_files(HW[case_id], tmp_path)
+    cfg = _case_files(case_id, tmp_path)
     sumo_binary_env()
     world = SumoWorld(cfg, ["--no-warnings", "true"])
 
@@ -102,7 +103,7 @@ def test_missed_deadline_acts_only_when_enforced(tmp_path):
 
 
 def test_controller_exception_stops_the_car(tmp_path, monkeypatch):
-    def broken(self, me, other):
+    def broken(self, me, partners):
         raise RuntimeError("solver exploded")
 
     monkeypatch.setattr(NashController, "decide", broken)
@@ -116,9 +117,9 @@ def test_controller_exception_stops_the_car(tmp_path, monkeypatch):
 
 def test_same_seed_same_run_and_seeds_differ(tmp_path):
     case = HW["3A"]
-    a, _ = run_case_on_hil_full(case, tmp_path / "a", seed=4)
-    b, _ = run_case_on_hil_full(case, tmp_path / "b", seed=4)
-    c, _ = run_case_on_hil_full(case, tmp_path / "c", seed=5)
+    a, _ = run_case_on_hil(case, tmp_path / "a", seed=4)
+    b, _ = run_case_on_hil(case, tmp_path / "b", seed=4)
+    c, _ = run_case_on_hil(case, tmp_path / "c", seed=5)
     key = lambda r: [(x.time_s, x.vehicle, x.distance_m, x.speed_mps) for x in r.trace]  # noqa: E731
     assert key(a) == key(b)
     assert key(a) != key(c)
@@ -126,8 +127,8 @@ def test_same_seed_same_run_and_seeds_differ(tmp_path):
 
 def test_3a_collides_through_estimation_error_and_not_without_it(tmp_path):
     case = HW["3A"]
-    noisy = [run_case_on_hil_full(case, tmp_path / f"n{s}", seed=s)[0].metrics for s in range(12)]
-    exact = [run_case_on_hil_full(case, tmp_path / f"e{s}", seed=s,
+    noisy = [run_case_on_hil(case, tmp_path / f"n{s}", seed=s)[0].metrics for s in range(12)]
+    exact = [run_case_on_hil(case, tmp_path / f"e{s}", seed=s,
                                   params=HilParams().with_noise(0.0))[0].metrics for s in range(6)]
     # a clear share collides with the default sensing errors (a quarter or more) ...
     assert sum(m.outcome == "collision" for m in noisy) >= 3
@@ -164,7 +165,7 @@ def test_the_same_loop_drives_quanser_pal_car(tmp_path, monkeypatch):
     pal.products, products.qcar = products, qcar
     for name, mod in (("pal", pal), ("pal.products", products), ("pal.products.qcar", qcar)):
         monkeypatch.setitem(sys.modules, name, mod)
-    cfg = write_case_files(HW["4A"], tmp_path)
+    cfg = _case_files("4A", tmp_path)
     sumo_binary_env()
     world = SumoWorld(cfg, ["--no-warnings", "true"])
     try:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import csv
 
+from gt_plugin.measure.fleet import FleetRecorder
+from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.sumo.loop import LoopOptions, run_loop
-from gt_plugin.trace import TraceRow
 from gt_plugin.sumo.netgeom import NetLanes, place_pair
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 from tests.integration.helpers import (CONSTANT_TYPE, GAME_TYPE, SHIPPED_CFG, SHIPPED_NET,
@@ -44,15 +45,22 @@ def test_partner_removed_mid_game_is_handled(tmp_path):
 
     removed = []
 
-    def on_trace(rec: TraceRow) -> None:
-        if rec.vehicle == "other" and rec.time_s >= 3.0 and not removed:
-            libsumo.vehicle.remove("other")
-            removed.append(rec.time_s)
+    class RemoveAtThree:  # a step listener that takes the partner out of the simulation
+        def step(self, snap: StepSnapshot) -> bool:
+            if snap.time_s >= 3.0 and "other" in snap.vehicles and not removed:
+                libsumo.vehicle.remove("other")
+                removed.append(snap.time_s)
+            return True
 
+        def cleanup(self, time_s: float) -> None:
+            pass
+
+    fleet = FleetRecorder()
     try:
-        summaries = {s.vehicle: s for s in run_loop(world, LoopOptions(), on_trace)}
+        run_loop(world, LoopOptions(), [fleet, RemoveAtThree()])
     finally:
         world.close()
+    summaries = {s.vehicle: s for s in fleet.summaries}
     assert removed and set(summaries) == {"ego", "other"}
     assert summaries["other"].sim_end_s < 4.0
     # without its partner the (symmetric, deadlocked) ego goes

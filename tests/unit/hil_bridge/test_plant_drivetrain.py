@@ -5,7 +5,7 @@ import math
 import pytest
 
 from hil_bridge import DrivetrainParams, SensorParams, SimulatedQCar2
-from tests.unit.hil.helpers import run, step_position_m, step_speed_mps
+from tests.unit.hil_bridge.helpers import run, step_position_m, step_speed_mps
 
 K, TAU = 5.0, 0.2  # the documented defaults, restated so that a changed default fails here
 

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from gt_plugin.sumo.paths import PathError, build_path, find_conflict
+from gt_plugin.geometry import PathError, build_path, find_conflict
 
 
 class Lanes:
@@ -72,7 +72,7 @@ def test_unconnected_route_is_a_path_error():
 
 
 def test_conflict_cache_recomputes_when_a_vehicle_gets_another_path():
-    from gt_plugin.sumo.paths import ConflictCache
+    from gt_plugin.geometry import ConflictCache
 
     lanes = Lanes()
     we = build_path(lanes, "W_in", ["W_in", "E_out"])

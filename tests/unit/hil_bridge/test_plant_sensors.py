@@ -7,7 +7,7 @@ import pytest
 
 from hil_bridge import SensorParams, SimulatedQCar2
 from hil_bridge.constants import METRES_PER_ENCODER_COUNT as M_PER_COUNT
-from tests.unit.hil.helpers import run, step_position_m
+from tests.unit.hil_bridge.helpers import run, step_position_m
 
 K, TAU = 5.0, 0.2
 

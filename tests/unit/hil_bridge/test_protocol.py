@@ -4,7 +4,7 @@ import pytest
 
 from hil_bridge import (CarTerminatedError, QCar2, SensorParams, SimulatedQCar2, ZeroOnExit,
                         stop_and_terminate)
-from tests.unit.hil.helpers import run
+from tests.unit.hil_bridge.helpers import run
 
 
 class RecordingCar(ZeroOnExit):

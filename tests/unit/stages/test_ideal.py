@@ -8,13 +8,15 @@ from pathlib import Path
 
 import pytest
 
-from gt_plugin.controllers import ConstantSpeed
+from gt_plugin.control import ConstantSpeed
 from gt_plugin.game import VehicleState
-from gt_plugin.ideal import PairResult, simulate_pair
-from gt_plugin.metrics import REST_SPEED_MPS
+from gt_plugin.measure.recorder import PairResult
+from gt_plugin.stages.ideal import simulate_pair
+from gt_plugin.measure.metrics import REST_SPEED_MPS
+from gt_plugin.data import scenario_path
 from gt_plugin.scenario import CaseSpec, build_controller, load_cases
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios" / "paper_simulation.toml"
+SCENARIOS = scenario_path("paper_simulation")
 CASES = {c.id: c for c in load_cases(SCENARIOS)}
 
 
