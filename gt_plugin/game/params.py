@@ -14,15 +14,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 __all__ = ["GameParams", "VehicleState", "PARAM_FIELDS"]
 
 
-@dataclass(frozen=True)
-class VehicleState:
+class VehicleState(NamedTuple):
     """One vehicle as the controller sees it.
 
     Attributes

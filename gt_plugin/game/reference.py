@@ -13,10 +13,12 @@ from __future__ import annotations
 import math
 
 from gt_plugin.game.model import collision_cost, own_cost, predict
+from gt_plugin.game.nplayer import PairConflict
 from gt_plugin.game.params import GameParams, VehicleState
 from gt_plugin.game.solution import JointDecision
 
-__all__ = ["reference_nash", "reference_stackelberg"]
+__all__ = ["reference_nash", "reference_stackelberg", "reference_player_cost_n",
+           "reference_potential_n"]
 
 
 def reference_nash(ego: VehicleState, other: VehicleState, params: GameParams) -> JointDecision:
@@ -67,3 +69,45 @@ def reference_stackelberg(ego: VehicleState, other: VehicleState, params: GamePa
     if ego_is_leader:
         return JointDecision(acts[best_l], acts[best_f], best_l, best_f, j_l_min)
     return JointDecision(acts[best_f], acts[best_l], best_f, best_l, j_l_min)
+
+
+def _pair_params(c: PairConflict, params: GameParams) -> GameParams:
+    over = {"crossing_angle_rad": c.crossing_angle_rad}
+    if c.d_safe_m is not None:
+        over["d_safe_m"] = c.d_safe_m
+    return params.with_overrides(**over)
+
+
+def reference_player_cost_n(i: int, speeds: list[float], conflicts: list[PairConflict],
+                            params: GameParams, profile: list[int]) -> float:
+    """Eq. (3) for player ``i`` of a many-player game: its own costs plus its collision terms,
+    each at its pair's own conflict point."""
+    acts = params.actions_mps2
+    u = [acts[k] for k in profile]
+    total = own_cost(predict(VehicleState(0.0, speeds[i]), u[i], params), u[i], params)
+    for c in conflicts:
+        if i not in (c.i, c.j):
+            continue
+        pp = _pair_params(c, params)
+        t_i = predict(VehicleState(c.d_i_m, speeds[c.i]), u[c.i], pp)
+        t_j = predict(VehicleState(c.d_j_m, speeds[c.j]), u[c.j], pp)
+        total += params.theta_collision * collision_cost(t_i, t_j, pp)
+    return total
+
+
+def reference_potential_n(speeds: list[float], conflicts: list[PairConflict],
+                          params: GameParams, profile: list[int]) -> float:
+    """The exact potential of a many-player game at a profile, summed literally: every player's
+    own costs, then every conflicting pair's collision term once."""
+    acts = params.actions_mps2
+    u = [acts[k] for k in profile]
+    f = 0.0
+    for i, v in enumerate(speeds):
+        f += own_cost(predict(VehicleState(0.0, v), u[i], params), u[i], params)
+    c_sum = 0.0
+    for c in conflicts:
+        pp = _pair_params(c, params)
+        t_i = predict(VehicleState(c.d_i_m, speeds[c.i]), u[c.i], pp)
+        t_j = predict(VehicleState(c.d_j_m, speeds[c.j]), u[c.j], pp)
+        c_sum += collision_cost(t_i, t_j, pp)
+    return f + params.theta_collision * c_sum
