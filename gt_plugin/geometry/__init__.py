@@ -6,7 +6,7 @@ without SUMO.
 
 from gt_plugin.geometry.footprint import QCAR2_BODY, Body, footprints_overlap, pose
 from gt_plugin.geometry.paths import (Conflict, ConflictCache, LaneSource, Path, PathError,
-                                      build_path, centre_s, find_conflict)
+                                      build_path, centre_s, find_conflict, lane_path)
 
 __all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "LaneSource", "Path", "Conflict",
-           "ConflictCache", "PathError", "build_path", "find_conflict", "centre_s"]
+           "ConflictCache", "PathError", "build_path", "lane_path", "find_conflict", "centre_s"]

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Protocol, Sequence
 
-__all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "find_conflict",
-           "PathError", "centre_s"]
+__all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "lane_path",
+           "find_conflict", "PathError", "centre_s"]
 
 Point = tuple[float, float]
 
@@ -40,7 +40,7 @@ class LaneSource(Protocol):
 
 @dataclass(frozen=True)
 class Path:
-    """A vehicle's path: its lanes in order, their start offsets and the polyline.
+    """A vehicle's path: its lanes in order, their start offsets and (on first use) the polyline.
 
     Attributes
     ----------
@@ -48,22 +48,66 @@ class Path:
         Lane ids along the path, internal lanes included.
     offsets
         Start arc length of each lane [m, lane-position units], keyed by lane id.
+    lengths
+        Each lane's length [m].
+    shapes
+        Each lane's shape (its polyline vertices).
     points, s
-        Polyline vertices and their arc lengths; ``lane_of_segment[k]`` is the lane of segment k.
+        Polyline vertices and their arc lengths (scaled per lane to lane-position units);
+        ``lane_of_segment[k]`` is the lane of segment k. Computed when first asked for: the
+        SUMO loop never needs them, conflict finding and the hil stage's poses do.
     """
 
     lanes: tuple[str, ...]
     offsets: tuple[tuple[str, float], ...]
-    points: tuple[Point, ...]
-    s: tuple[float, ...]
-    lane_of_segment: tuple[str, ...]
+    lengths: tuple[float, ...]
+    shapes: tuple[tuple[Point, ...], ...]
 
     def offset_of(self, lane_id: str) -> float | None:
         return self._offset_map.get(lane_id)
 
+    def index_of(self, lane_id: str) -> int | None:
+        """Position of a lane in ``lanes`` (None if not on the path)."""
+        return self._index_map.get(lane_id)
+
     @cached_property
     def _offset_map(self) -> dict[str, float]:
         return dict(self.offsets)
+
+    @cached_property
+    def _index_map(self) -> dict[str, int]:
+        return {ln: k for k, ln in enumerate(self.lanes)}
+
+    @cached_property
+    def _polyline(self) -> tuple[tuple[Point, ...], tuple[float, ...], tuple[str, ...]]:
+        points: list[Point] = []
+        s: list[float] = []
+        seg_lane: list[str] = []
+        for (ln, off), shape, length in zip(self.offsets, self.shapes, self.lengths):
+            geo = sum(math.dist(a, b) for a, b in zip(shape, shape[1:]))
+            k = length / geo if geo > 0 else 1.0
+            acc = off
+            if not points:
+                points.append(shape[0])
+                s.append(acc)
+            for a, b in zip(shape, shape[1:]):
+                acc += math.dist(a, b) * k
+                points.append(b)
+                s.append(acc)
+                seg_lane.append(ln)
+        return tuple(points), tuple(s), tuple(seg_lane)
+
+    @property
+    def points(self) -> tuple[Point, ...]:
+        return self._polyline[0]
+
+    @property
+    def s(self) -> tuple[float, ...]:
+        return self._polyline[1]
+
+    @property
+    def lane_of_segment(self) -> tuple[str, ...]:
+        return self._polyline[2]
 
     def lane_at(self, s_m: float) -> tuple[str, float]:
         """(lane id, position along it) of the point at arc length ``s_m`` on this path."""
@@ -127,28 +171,22 @@ def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> 
             via = nxt_via
         lanes.append(to_lane)
         lane = to_lane
-    points: list[Point] = []
-    s: list[float] = []
-    seg_lane: list[str] = []
+    return lane_path(src, lanes)
+
+
+def lane_path(src: LaneSource, lanes: Sequence[str]) -> Path:
+    """The path along exactly these lanes (no link following)."""
     offsets: list[tuple[str, float]] = []
+    lengths: list[float] = []
+    shapes: list[tuple[Point, ...]] = []
     off = 0.0
     for ln in lanes:
-        shape = list(src.lane_shape(ln))
         length = src.lane_length(ln)
-        geo = sum(math.dist(a, b) for a, b in zip(shape, shape[1:]))
-        k = length / geo if geo > 0 else 1.0
         offsets.append((ln, off))
-        acc = off
-        if not points:
-            points.append(shape[0])
-            s.append(acc)
-        for a, b in zip(shape, shape[1:]):
-            acc += math.dist(a, b) * k
-            points.append(b)
-            s.append(acc)
-            seg_lane.append(ln)
+        lengths.append(length)
+        shapes.append(tuple(src.lane_shape(ln)))
         off += length
-    return Path(tuple(lanes), tuple(offsets), tuple(points), tuple(s), tuple(seg_lane))
+    return Path(tuple(lanes), tuple(offsets), tuple(lengths), tuple(shapes))
 
 
 def centre_s(path: Path, vehicle_id: str, lane_id: str, lane_pos_m: float, length_m: float) -> float:
@@ -247,8 +285,7 @@ def _diverge(a: Path, b: Path, la: str, lb: str, point: Point) -> bool:
     ia, ib = a.lanes.index(la), b.lanes.index(lb)
     if ia == 0 or ib == 0 or a.lanes[ia - 1] != b.lanes[ib - 1]:
         return False
-    start = a.points[a.s.index(a.offset_of(la))] if a.offset_of(la) in a.s else None
-    return start is not None and math.dist(start, point) < 1e-6
+    return math.dist(a.shapes[ia][0], point) < 1e-6  # the internal lane's own first point
 
 
 def _lerp(p: Point, q: Point, t: float) -> Point:

@@ -7,9 +7,10 @@ import math
 import pytest
 
 from gt_plugin.geometry import PathError, build_path, find_conflict
+from tests.unit.geometry.lanes import HandMadeLanes
 
 
-class Lanes:
+class Lanes(HandMadeLanes):
     """A 4-way crossing like the shipped one: approach lanes, straight internal lanes, exits."""
 
     def __init__(self) -> None:
@@ -22,22 +23,6 @@ class Lanes:
         }
         self.links = {"W_in": [("E_out", ":c_we")], "S_in": [("N_out", ":c_sn"), ("W_out", ":c_sw")],
                       ":c_we": [("E_out", "")], ":c_sn": [("N_out", "")], ":c_sw": [("W_out", "")]}
-
-    def lane_shape(self, lane):
-        return self.shape[lane]
-
-    def lane_length(self, lane):
-        pts = self.shape[lane]
-        return sum(math.dist(a, b) for a, b in zip(pts, pts[1:]))
-
-    def lane_edge(self, lane):
-        return lane
-
-    def lane_links(self, lane):
-        return self.links.get(lane, [])
-
-    def edge_lanes(self, edge):
-        return [edge]
 
 
 def test_path_follows_links_through_internal_lanes():

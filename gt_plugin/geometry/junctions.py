@@ -1,0 +1,247 @@
+"""Where vehicles meet: the links a path takes through junctions, their conflicts, a per-step index.
+
+Pure. Two vehicles can only be in conflict inside a junction, where each takes one *link* (its
+approach lane, the chain of internal lanes through the junction, its exit lane). Whether and where
+two links cross is a property of the network, so it is computed once per pair of links
+(:class:`LinkTable`) and serves every pair of vehicles that ever take them; a vehicle's own
+distance to the point is its path's offset of the link plus the point's place on the link.
+
+Each step the loop puts every vehicle that will use a junction soon into a :class:`JunctionIndex`
+(its passages within reach), and a game vehicle looks for partners among the vehicles of the
+junctions it will use itself: the cost is linear in the number of vehicles, not game vehicles
+times all vehicles.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+from typing import Iterator, NamedTuple, Protocol, Sequence
+
+from gt_plugin.geometry.paths import Conflict, LaneSource, Path, find_conflict, lane_path
+
+__all__ = ["LinkSource", "Link", "Passage", "junction_of", "LinkTable", "Occupant",
+           "JunctionIndex", "passages_ahead", "APART_M"]
+
+APART_M = 2.5  # [m] two paths this far apart leave room for two cars side by side
+
+
+class LinkSource(LaneSource, Protocol):
+    """A lane source that also knows SUMO's right of way and signals on each link."""
+
+    def link_info(self, from_lane: str, to_lane: str) -> tuple[bool, bool]:
+        """(major: the link has priority, signalised: a traffic light controls it)."""
+        ...
+
+
+@dataclass(frozen=True, eq=False)
+class Link:
+    """One way through a junction (one object per link: :class:`LinkTable` interns them).
+
+    Attributes
+    ----------
+    key
+        Its number in the table (what the conflict cache is keyed by).
+    junction
+        The junction's id.
+    from_lane, to_lane
+        The approach and exit lanes.
+    chain
+        The internal lanes in between.
+    length_m
+        The chain's length [m].
+    major
+        SUMO's link has priority (a major link).
+    signalised
+        A traffic light controls it.
+    """
+
+    key: int
+    junction: str
+    from_lane: str
+    chain: tuple[str, ...]
+    to_lane: str
+    length_m: float
+    major: bool
+    signalised: bool
+
+
+class Passage(NamedTuple):
+    """A path's use of one link: where on the path the chain starts [m]."""
+
+    link: Link
+    s_start_m: float
+
+    @property
+    def s_end_m(self) -> float:
+        return self.s_start_m + self.link.length_m
+
+
+def junction_of(internal_lane: str) -> str:
+    """The junction of an internal lane (``:J_3_0`` -> ``J``; junction ids may hold ``_``)."""
+    return internal_lane[1:].rsplit("_", 2)[0]
+
+
+class LinkTable:
+    """Every link the run has seen, and where two links cross (or merge).
+
+    Links are interned, so a pair of links is a pair of small integers; their conflict (measured
+    from each chain's start) is computed on first use and kept: the network does not change
+    during a run.
+    """
+
+    def __init__(self, src: LinkSource) -> None:
+        self._src = src
+        self._links: dict[tuple[str, tuple[str, ...], str], Link] = {}
+        self._paths: dict[int, Path] = {}
+        self._pairs: dict[tuple[int, int], Conflict | None] = {}
+
+    def link(self, from_lane: str, chain: tuple[str, ...], to_lane: str) -> Link:
+        """The link from ``from_lane`` through ``chain`` to ``to_lane``."""
+        k = (from_lane, chain, to_lane)
+        ln = self._links.get(k)
+        if ln is None:
+            major, signalised = self._src.link_info(from_lane, to_lane)
+            length = sum(self._src.lane_length(c) for c in chain)
+            ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
+                      major, signalised)
+            self._links[k] = ln
+        return ln
+
+    def passages(self, path: Path) -> tuple[Passage, ...]:
+        """Every link the path takes, in order (a junction at the path's start or end counts only
+        if both its approach and its exit are on the path)."""
+        out: list[Passage] = []
+        lanes = path.lanes
+        k = 0
+        while k < len(lanes):
+            if lanes[k].startswith(":") and k > 0:
+                j = k
+                while j < len(lanes) and lanes[j].startswith(":"):
+                    j += 1
+                if j < len(lanes):
+                    out.append(Passage(self.link(lanes[k - 1], tuple(lanes[k:j]), lanes[j]),
+                                       path.offsets[k][1]))
+                k = j
+            else:
+                k += 1
+        return tuple(out)
+
+    def _path(self, link: Link) -> Path:
+        p = self._paths.get(link.key)
+        if p is None:
+            # the approach lane leads the chain so that two links leaving one lane are seen to
+            # diverge from their common start rather than to cross there
+            p = lane_path(self._src, (link.from_lane, *link.chain, link.to_lane))
+            self._paths[link.key] = p
+        return p
+
+    def apart_after(self, a: Link, b: Link) -> float:
+        """For two links leaving one lane: the arc length along ``a``'s chain after which it is
+        ``APART_M`` from ``b``'s path (the chain's length if never): until then a vehicle on ``b``
+        ahead is still in the way of one on ``a``."""
+        key = (a.key, -1 - b.key)
+        c = self._pairs.get(key)
+        if c is None:
+            pa, pb = self._path(a), self._path(b)
+            start = pa.lengths[0]
+            end = start + a.length_m
+            s = start
+            while s < end:
+                x, y, _ = pa.pose_at(s)
+                if _distance_to(pb, (x, y)) >= APART_M:
+                    break
+                s += 0.5
+            c = Conflict(min(s, end) - start, 0.0, 0.0, (0.0, 0.0))
+            self._pairs[key] = c
+        return c.s_a
+
+    def conflict(self, a: Link, b: Link) -> Conflict | None:
+        """The first point along ``a`` where it meets ``b`` (arc lengths from each chain's start)."""
+        key = (a.key, b.key)
+        try:
+            return self._pairs[key]
+        except KeyError:
+            pass
+        c = None
+        if a.junction == b.junction and a is not b:
+            pa, pb = self._path(a), self._path(b)
+            raw = find_conflict(pa, pb)
+            if raw is not None:
+                c = Conflict(raw.s_a - pa.lengths[0], raw.s_b - pb.lengths[0], raw.angle_rad,
+                             raw.point)
+        self._pairs[key] = c
+        return c
+
+
+class Occupant(NamedTuple):
+    """A vehicle that will use (or is using) a link soon.
+
+    Attributes
+    ----------
+    vehicle_id
+        The vehicle.
+    passage
+        Its passage through the junction.
+    to_start_m
+        Its centre's distance to the chain's start along its path [m]; negative inside.
+    """
+
+    vehicle_id: str
+    passage: Passage
+    to_start_m: float
+
+
+class JunctionIndex:
+    """This step's occupants of every junction.
+
+    Of the vehicles approaching a junction on one lane only the front one is kept: the others are
+    behind it on its lane and reach the junction after it (SUMO's car-following keeps them there);
+    every vehicle already inside the junction is kept.
+    """
+
+    def __init__(self) -> None:
+        self._inside: dict[str, list[Occupant]] = defaultdict(list)
+        self._front: dict[str, dict[str, Occupant]] = defaultdict(dict)
+
+    def add(self, vehicle_id: str, passage: Passage, to_start_m: float) -> None:
+        occ = Occupant(vehicle_id, passage, to_start_m)
+        link = passage.link
+        if to_start_m <= 0:
+            self._inside[link.junction].append(occ)
+            return
+        lanes = self._front[link.junction]
+        cur = lanes.get(link.from_lane)
+        if cur is None or to_start_m < cur.to_start_m or (
+                to_start_m == cur.to_start_m and vehicle_id < cur.vehicle_id):
+            lanes[link.from_lane] = occ
+
+    def at(self, junction: str) -> Iterator[Occupant]:
+        """Every occupant of the junction: those inside, then the front approacher of each lane."""
+        yield from self._inside.get(junction, ())
+        yield from self._front.get(junction, {}).values()
+
+
+def passages_ahead(passages: Sequence[Passage], s_m: float, reach_m: float,
+                   behind_m: float) -> Iterator[Passage]:
+    """The passages whose chain starts within ``reach_m`` ahead of ``s_m`` and that the vehicle has
+    not left by more than ``behind_m`` (its rear may still be inside)."""
+    for p in passages:
+        if p.s_start_m - s_m > reach_m:
+            break
+        if p.s_end_m + behind_m >= s_m:
+            yield p
+
+
+def _distance_to(path: Path, point: tuple[float, float]) -> float:
+    """Shortest distance from a point to a path's polyline."""
+    best = math.inf
+    px, py = point
+    pts = path.points
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        dx, dy = x1 - x0, y1 - y0
+        span = dx * dx + dy * dy
+        f = 0.0 if span == 0 else max(0.0, min(1.0, ((px - x0) * dx + (py - y0) * dy) / span))
+        best = min(best, math.hypot(px - (x0 + f * dx), py - (y0 + f * dy)))
+    return best
