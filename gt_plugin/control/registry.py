@@ -1,8 +1,10 @@
-"""Controllers by name: the one table every stage, scenario file and ``gt.controller`` key uses.
+"""Controllers and policies by name: the tables every stage, scenario file and ``gt.*`` key uses.
 
 Pure. A new controller is one class (answering :class:`~gt_plugin.control.controllers.Controller`)
-and one entry in :data:`CONTROLLERS`. The table is a read-only mapping built here, so nothing
-registers itself at import and nothing can change it at run time.
+and one entry in :data:`CONTROLLERS`; a new policy one class (answering
+:class:`~gt_plugin.control.policy.VehiclePolicy`) and one entry in :data:`POLICIES`. The tables
+are read-only mappings built here, so nothing registers itself at import and nothing can change
+them at run time.
 """
 
 from __future__ import annotations
@@ -13,13 +15,15 @@ from typing import Callable, Mapping
 
 from gt_plugin.control.controllers import (ConstantSpeed, Controller, FastThenBrake,
                                            NashController, StackelbergController)
+from gt_plugin.control.safe import SafePolicy
+from gt_plugin.control.policy import PaperPolicy, PolicyOptions, VehiclePolicy
 from gt_plugin.game import GameParams
 
 __all__ = ["ControllerConfig", "ControllerKind", "CONTROLLERS", "CONTROLLER_NAMES",
            "GAME_CONTROLLER_NAMES", "ROLE_NAMES", "UnknownControllerError", "controller_kind",
-           "build_controller"]
+           "build_controller", "POLICIES", "POLICY_NAMES", "UnknownPolicyError", "make_policy"]
 
-ROLE_NAMES = ("leader", "follower")
+ROLE_NAMES = ("leader", "follower", "auto")
 
 
 class UnknownControllerError(KeyError):
@@ -38,7 +42,7 @@ class ControllerConfig:
     params
         The game parameters (with the vehicle's own overrides applied).
     role
-        ``leader`` / ``follower`` for a controller that takes a role, else None.
+        ``leader`` / ``follower`` / ``auto`` for a controller that takes a role, else None.
     options
         A scripted obstacle's settings, as (name, value) pairs (see ``ControllerKind.options``).
     """
@@ -87,8 +91,10 @@ CONTROLLERS: Mapping[str, ControllerKind] = MappingProxyType({k.name: k for k in
     ControllerKind("nash", True, (), (), (), lambda c: NashController(c.params),
                    "Algorithm 1: minimise the exact potential, itself as ego"),
     ControllerKind("stackelberg", True, ROLE_NAMES, (), (),
-                   lambda c: StackelbergController(c.params, is_leader=c.role == "leader"),
-                   "Algorithm 2: strong Stackelberg equilibrium in its role"),
+                   lambda c: StackelbergController(c.params, is_leader=c.role == "leader",
+                                                   auto=c.role == "auto"),
+                   "Algorithm 2: strong Stackelberg equilibrium in its role (auto: from the "
+                   "right of way)"),
     ControllerKind("constant_speed", False, (), (), (), lambda c: ConstantSpeed(),
                    "scripted obstacle: holds its initial speed"),
     ControllerKind("fast_then_brake", False, (), ("brake_distance_m", "decel_mps2"),
@@ -118,3 +124,32 @@ def controller_kind(name: str, game_only: bool = False) -> ControllerKind:
 def build_controller(name: str, config: ControllerConfig) -> Controller:
     """The controller called ``name``, built from ``config``."""
     return controller_kind(name).build(config)
+
+
+class UnknownPolicyError(KeyError):
+    """A policy name that is not in the table; the message lists the known ones."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
+POLICIES: Mapping[str, Callable[[Controller, PolicyOptions], VehiclePolicy]] = MappingProxyType({
+    "paper": PaperPolicy,  # the paper's algorithm, the default
+    "safe": SafePolicy,    # plus deadlock breaking (gt_plugin.control.safe)
+})
+POLICY_NAMES: tuple[str, ...] = tuple(POLICIES)
+
+
+def make_policy(name: str, controller: Controller,
+                options: PolicyOptions = PolicyOptions()) -> VehiclePolicy:
+    """A fresh policy ``name`` for one vehicle driving with ``controller``.
+
+    Raises
+    ------
+    UnknownPolicyError
+        Naming the known policies.
+    """
+    make = POLICIES.get(name)
+    if make is None:
+        raise UnknownPolicyError(f"policy {name!r} is not one of {', '.join(POLICY_NAMES)}")
+    return make(controller, options)

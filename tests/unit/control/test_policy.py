@@ -6,10 +6,12 @@ import math
 
 import pytest
 
-from gt_plugin.control import (ConstantSpeed, EgoView, Encounter, NashController, PaperPolicy,
-                               Partner, StackelbergController, UnknownPolicyError, make_policy)
-from gt_plugin.control.policy import cleared
-from gt_plugin.game import GameParams, VehicleState, free_action, nash_action, stackelberg_action
+from gt_plugin.control import (ConstantSpeed, ControllerConfig, EgoView, Encounter,
+                               MutualEncounter, NashController, PaperPolicy, Partner,
+                               PolicyOptions, StackelbergController, UnknownPolicyError,
+                               build_controller, cleared, make_policy, reach_m)
+from gt_plugin.game import (GameParams, PairConflict, VehicleState, free_action, nash_action,
+                            solve_nash_n, solve_stackelberg_n)
 
 P = GameParams()
 K = 10.0  # world metres per controller metre, as on the shipped network
@@ -46,16 +48,70 @@ def test_cleared_conflicts_are_not_played():
     assert not cleared(v, enc("o", -2.9, -2.9))
 
 
-def test_several_partners_give_the_most_cautious_pairwise_action():
+def test_several_partners_play_one_game_ordered_by_vehicle_id():
     ctrl = StackelbergController(P, is_leader=False)
-    encounters = (enc("a", 10.0, 14.0, 2.0), enc("b", 8.0, 9.0, 4.0), enc("c", 12.0, 30.0, 1.0))
-    d = PaperPolicy(ctrl).decide(view(*encounters, speed=3.0))
-    p = ctrl.params_at(round(math.pi / 2, 6))
-    pairwise = [stackelberg_action(VehicleState(e.ego_distance_m / K, 0.3),
-                                   VehicleState(e.other_distance_m / K, e.other_speed_mps / K),
-                                   p, False) for e in encounters]
-    assert d.accel_mps2 == min(pairwise) * K
-    assert d.partners == ("a", "b", "c") and d.nearest_m == 8.0
+    encounters = (enc("b", 10.0, 14.0, 2.0), enc("a", 8.0, 9.0, 4.0))
+    mutual = (MutualEncounter("a", "b", 6.0, 7.0, math.pi / 3),)
+    d = PaperPolicy(ctrl).decide(view(*encounters, speed=3.0)._replace(mutual=mutual))
+    right = round(math.pi / 2, 6)
+    # players: the ego, then its partners by id (a, b); the partners' own conflict included
+    game = [PairConflict(0, 1, 0.8, 0.9, right), PairConflict(0, 2, 1.0, 1.4, right),
+            PairConflict(1, 2, 0.6, 0.7, round(math.pi / 3, 6))]
+    expected = solve_stackelberg_n([0.3, 0.4, 0.2], game, P, False)
+    assert d.accel_mps2 == expected.ego_accel_mps2 * K
+    assert d.partners == ("b", "a") and d.nearest_m == 8.0
+
+
+def test_vehicles_out_of_reach_are_not_partners_and_change_nothing():
+    pol = PaperPolicy(NashController(P))
+    near = enc("near", 10.0, 11.0, 2.0)
+    reach_far = reach_m(0.0, P)  # a car at rest 30 m (3 QCar-m) out cannot come near in 1.5 s
+    far_d = (reach_far + P.d_safe_m + 23.0 / P.beta + 0.01) * K
+    far = enc("far", 5.0, far_d, 0.0)
+    alone = pol.decide(view(near, speed=1.0))
+    with_far = pol.decide(view(near, far, speed=1.0))
+    assert with_far.partners == ("near",) and with_far.accel_mps2 == alone.accel_mps2
+    just_in = enc("far", 5.0, far_d - 0.2 * K, 0.0)
+    assert pol.decide(view(near, just_in, speed=1.0)).partners == ("near", "far")
+
+
+def test_signals_settle_conflicts_the_lights_keep_apart():
+    pol = PaperPolicy(NashController(P))
+    free = pol.decide(view())
+    red_other = enc("o", 10.0, 9.0)._replace(other_signal="r")
+    assert pol.decide(view(red_other)).partners == ()
+    assert pol.decide(view(red_other._replace(other_inside=True))).partners == ("o",)
+    red_me = enc("o", 10.0, 9.0)._replace(ego_signal="r", other_signal="G")
+    assert pol.decide(view(red_me)).accel_mps2 == free.accel_mps2  # SUMO stops it at its light
+    permissive = enc("o", 10.0, 9.0)._replace(ego_signal="g", other_signal="G")
+    assert pol.decide(view(permissive)).partners == ("o",)  # a permissive green still plays
+
+
+def test_safety_distance_from_both_footprints():
+    pol = PaperPolicy(NashController(P), PolicyOptions(d_safe_margin_m=0.1))
+    d = pol.decide(view(enc("o", 10.0, 12.0, 3.0), speed=2.0))
+    touch = math.hypot((4.0 + 2.0) / 2, (4.0 + 2.0) / 2) / K  # both 4 m x 2 m: 0.424 QCar-m
+    p = P.with_overrides(crossing_angle_rad=round(math.pi / 2, 6), d_safe_m=round(0.1 + touch, 9))
+    assert d.accel_mps2 == nash_action(VehicleState(1.0, 0.2), VehicleState(1.2, 0.3), p) * K
+
+
+def test_desired_speed_from_the_world():
+    pol = PaperPolicy(NashController(P))
+    d = pol.decide(view(speed=2.0)._replace(v_desired_mps=6.0))
+    assert d.accel_mps2 == free_action(VehicleState(0.0, 0.2),
+                                       P.with_overrides(v_desired_mps=0.6)) * K
+
+
+def test_auto_roles_are_complementary():
+    ctrl = build_controller("stackelberg", ControllerConfig(P, "auto"))
+    for ego_major, other_major in ((True, False), (False, True), (True, True), (False, False)):
+        a = view(enc("b", 10.0, 10.0)._replace(ego_major=ego_major, other_major=other_major)
+                 )._replace(vehicle_id="a")
+        b = view(enc("a", 10.0, 10.0)._replace(ego_major=other_major, other_major=ego_major)
+                 )._replace(vehicle_id="b")
+        pa, pb = PaperPolicy(ctrl).partners(a)[0][0], PaperPolicy(ctrl).partners(b)[0][0]
+        assert pa.ego_leads is not pb.ego_leads
+        assert pa.ego_leads == (ego_major if ego_major != other_major else True)
 
 
 def test_unknown_state_holds_at_most_zero():
@@ -65,8 +121,8 @@ def test_unknown_state_holds_at_most_zero():
     free = free_action(VehicleState(0.0, 0.0), P)
     assert free > 0  # the hold matters: alone, the car would speed up from rest
     both = pol.decide(view(enc("o", 10.0, math.nan, math.nan, known=False),
-                           enc("far", 30.0, 60.0, 0.0)))
-    assert both.held and both.accel_mps2 <= 0.0 and both.partners == ("far",)
+                           enc("other", 14.0, 12.0, 0.0)))
+    assert both.held and both.accel_mps2 <= 0.0 and both.partners == ("other",)
 
 
 def test_command_is_clipped_to_the_vehicle_limits():
@@ -99,16 +155,17 @@ def test_controllers_take_every_partner_at_once():
     ctrl = NashController(P)
     me = VehicleState(1.0, 0.2)
     one = Partner(1.0, VehicleState(1.1, 0.3), math.pi / 2)
-    two = Partner(0.7, VehicleState(0.6, 0.4), math.pi / 3)
+    two = Partner(0.7, VehicleState(0.6, 0.4), math.pi / 3, "two")
     assert ctrl.decide(me, (one,)) == nash_action(me, one.state, P)
-    assert ctrl.decide(me, (one, two)) == min(
-        ctrl.decide(me, (one,)),
-        nash_action(VehicleState(0.7, 0.2), two.state, P.with_overrides(crossing_angle_rad=math.pi / 3)))
+    both = solve_nash_n([0.2, 0.3, 0.4], [PairConflict(0, 1, 1.0, 1.1, math.pi / 2),
+                                          PairConflict(0, 2, 0.7, 0.6, math.pi / 3)], P)
+    assert ctrl.decide(me, (one, two), ego_id="me") == both.ego_accel_mps2
     assert ctrl.decide(me, ()) == free_action(me, P)
 
 
 def test_policies_by_name():
     pol = make_policy("paper", NashController(P))
     assert pol.name == "paper" and isinstance(pol, PaperPolicy)
-    with pytest.raises(UnknownPolicyError, match="'bold' is not one of paper"):
+    assert make_policy("safe", NashController(P)).name == "safe"
+    with pytest.raises(UnknownPolicyError, match="'bold' is not one of paper, safe"):
         make_policy("bold", NashController(P))

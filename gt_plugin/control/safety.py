@@ -1,0 +1,170 @@
+"""The ``safe`` policy's safety filter: never enter a conflict the ego cannot be sure to clear.
+
+Pure; world units (what :class:`~gt_plugin.control.policy.EgoView` holds). For every vehicle the
+ego plays with, the conflict *zone* is the stretch of the ego's path within ``clear_me`` of the
+conflict point (half the ego's length, half the other's width, plus ``clearance_m``) and the
+other's stretch within ``clear_other``. A command ``u`` (held for one step) is *safe* against the
+other if either
+
+(a) **the ego can still stop before its zone** after that step, braking at its full deceleration
+    ``b``: it keeps the choice of yielding; or
+(b) **the ego clears its zone first**: going on at ``max(u, 0)`` it leaves the zone at least
+    ``headway_s`` before the earliest moment the other could enter its own, accelerating at the
+    bound ``a_other`` from the largest speed and nearest position its uncertainty allows (one at
+    rest no sooner than ``start_delay_s``).
+
+The filter keeps the game's command when it is safe against every other vehicle; otherwise it
+takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
+closest to the game's; if none is safe, full braking while that still stops the ego before a zone,
+else the command that leaves the zones soonest (it is committed: going through is safer than
+stopping inside). Decisions it changes carry ``note = "filter"``.
+
+**What it guarantees, and under which assumptions.** Two vehicles that both run it never occupy
+their zones at once, because (b) cannot hold for both at the same time and (a) keeps a vehicle out
+of its zone: if A clears before B could enter, B's earliest entry comes before A's clearing ends,
+so B's own (b) fails and B stops. The start delay is used only for a vehicle at rest, which, if it
+runs the filter too, enters only under its own (b) against the moving ego (no delay assumed),
+so it leaves before the ego can arrive; two vehicles both at rest cannot both pass (b) as long as
+``start_delay_s - headway_s`` is below half the shortest time to cross a zone from rest (0.2 s
+against about 0.6 s for a QCar zone at 1 m/s^2, 1.2 s for a car's at 2.6 m/s^2). This holds if
+(1) no vehicle accelerates above ``a_other`` (the game's largest action, at the vehicle's scale),
+(2) every vehicle can brake at its ``b`` (its vType's decel; the QCar's drivetrain must realise
+it), (3) each one's state is known within the inflation given to the filter (position and speed
+bounds, the latency predicted forward at the worst), and (4) the geometry of the one-point
+crossing holds (straight paths near the point, the zone long enough for the footprints). A
+vehicle that does not run the filter (SUMO's own driver, a scripted obstacle) is covered while it
+keeps (1), and, if it stands, does not start sooner than ``start_delay_s``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+from gt_plugin.control.policy import EgoView, Encounter, Uncertainty, cleared
+
+__all__ = ["SafetyOptions", "filter_command", "zone_clear_times"]
+
+
+@dataclass(frozen=True)
+class SafetyOptions:
+    """The filter's settings (world units).
+
+    Attributes
+    ----------
+    clearance_m
+        Extra length of each zone beyond the footprints [m].
+    headway_s
+        Time the ego must have left its zone before the other can possibly enter its own [s].
+    start_delay_s
+        A vehicle reported at rest starts accelerating no sooner than this [s] (a driver's or a
+        controller's reaction; the hil stage's cars decide every 10 ms but their drivetrain lags).
+    """
+
+    clearance_m: float = 0.5
+    headway_s: float = 0.3
+    start_delay_s: float = 0.5
+
+
+def _time_to(dist: float, v: float, a: float, v_cap: float = math.inf) -> float:
+    """Time to cover ``dist`` [m] from speed ``v`` at constant acceleration ``a`` (speed kept
+    within [0, v_cap]); inf if never."""
+    if dist <= 0:
+        return 0.0
+    if a > 0:
+        t_cap = (v_cap - v) / a if v_cap < math.inf else math.inf
+        d_cap = v * t_cap + a * t_cap * t_cap / 2 if t_cap < math.inf else math.inf
+        if dist <= d_cap:
+            return (-v + math.sqrt(v * v + 2 * a * dist)) / a
+        return t_cap + (dist - d_cap) / max(v_cap, 1e-9)
+    if a == 0:
+        return dist / v if v > 0 else math.inf
+    stop = v * v / (2 * -a)
+    if stop < dist:
+        return math.inf
+    return (v - math.sqrt(max(v * v - 2 * -a * dist, 0.0))) / -a
+
+
+def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: SafetyOptions,
+                     unc: Uncertainty) -> tuple[float, float, float, float]:
+    """(ego's distance to its zone entry, to its zone exit, the other's earliest entry time, the
+    other's distance to its zone exit) for one encounter, uncertainty included (world units)."""
+    clear_me = (view.length_m + e.other_width_m) / 2 + options.clearance_m + unc.own_position_m
+    clear_o = (e.other_length_m + view.width_m) / 2 + options.clearance_m + unc.other_position_m
+    a_o = a_other
+    v_o = e.other_speed_mps + unc.other_speed_mps
+    # where the other may be now: its report, moved on by the latency at its fastest
+    d_o = e.other_distance_m - unc.other_position_m - (
+        v_o * unc.latency_s + a_o * unc.latency_s ** 2 / 2)
+    v_o = v_o + a_o * unc.latency_s
+    delay = options.start_delay_s if e.other_speed_mps <= 0.0 and unc.other_speed_mps == 0.0 \
+        else 0.0
+    t_in = delay + _time_to(d_o - clear_o, v_o, a_o)
+    return e.ego_distance_m - clear_me, e.ego_distance_m + clear_me, t_in, d_o + clear_o
+
+
+def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, float]],
+          dt: float, b: float, options: SafetyOptions, unc: Uncertainty) -> tuple[bool, float]:
+    """Whether command ``u`` is safe against every zone, and its worst margin [s] under (b)."""
+    v1 = max(view.speed_mps + unc.own_speed_mps + u * dt, 0.0)  # the fastest it may then be
+    v1_low = max(view.speed_mps - unc.own_speed_mps + u * dt, 0.0)  # ... and the slowest
+    worst = math.inf
+    ok = True
+    for to_entry, to_exit, t_in, _ in zones:
+        # (a): after this step, full braking still stops it before its zone
+        if to_entry - v1 * dt - v1 * v1 / (2 * b) >= 0:
+            continue
+        # (b): going on at max(u, 0) from its slowest speed it leaves before the other comes in
+        t_out = dt + _time_to(to_exit - v1_low * dt, v1_low, max(u, 0.0))
+        margin = t_in - t_out - options.headway_s
+        worst = min(worst, margin)
+        if margin < 0:
+            ok = False
+    return ok, worst
+
+
+def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float], dt: float,
+                   encounters: Sequence[Encounter], a_max: float, b_max: float,
+                   options: SafetyOptions = SafetyOptions()) -> tuple[float, bool]:
+    """The command to apply instead of ``accel_mps2`` (world units), and whether it changed.
+
+    Parameters
+    ----------
+    view
+        What the ego knows (its ``uncertainty`` inflates the zones and predicts the others on).
+    accel_mps2
+        The game's command (already within the vehicle's limits).
+    candidates
+        The commands it may take instead (the game's actions at the vehicle's scale).
+    dt
+        The control step [s] (the game's dt).
+    encounters
+        The vehicles to keep clear of (the ego's partners).
+    a_max, b_max
+        The bound on every vehicle's acceleration, and the ego's full deceleration [m/s^2, > 0].
+    """
+    unc = view.uncertainty
+    zones = [zone_clear_times(view, e, a_max, options, unc) for e in encounters
+             if e.known and not cleared(view, e)]
+    zones = [z for z in zones if z[3] > 0]  # the other has left its zone: nothing to keep
+    if not zones:
+        return accel_mps2, False
+    ok, _ = _safe(view, accel_mps2, zones, dt, b_max, options, unc)
+    if ok:
+        return accel_mps2, False
+    lo, hi = -b_max, a_max
+    cands = sorted({min(max(c, lo), hi) for c in candidates} | {lo},
+                   key=lambda c: (abs(c - accel_mps2), c))
+    best, best_margin = lo, -math.inf
+    for c in cands:
+        safe, margin = _safe(view, c, zones, dt, b_max, options, unc)
+        if safe:
+            return c, True
+        if margin > best_margin:
+            best, best_margin = c, margin
+    # nothing is safe: brake if that still stops it before every zone, else get out soonest
+    v1 = max(view.speed_mps + unc.own_speed_mps - b_max * dt, 0.0)
+    if all(to_entry - v1 * dt - v1 * v1 / (2 * b_max) >= 0 for to_entry, _, _, _ in zones):
+        return lo, True
+    return best, True
