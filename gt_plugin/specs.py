@@ -1,9 +1,11 @@
 """Which vehicles are game-controlled, and how: the ``gt.*`` generic parameters, validated.
 
 A vehicle (or its vType) is game-controlled when it carries ``gt.controller`` = ``nash`` or
-``stackelberg`` (the latter with ``gt.role`` = ``leader`` or ``follower``). Any GameParams field can
-be overridden with ``gt.<field>``, except ``crossing_angle_rad``, which the plugin measures from the
-network for each pair. ``gt.actions_mps2`` is a comma-separated list.
+``stackelberg`` (the latter with ``gt.role`` = ``leader``, ``follower`` or ``auto``). Its parameters
+start from the run's parameter set (:mod:`gt_plugin.paramsets`, ``--params``); any GameParams
+field can be overridden with ``gt.<field>``, except ``crossing_angle_rad``, which the plugin
+measures from the network for each pair. ``gt.actions_mps2`` is a comma-separated list.
+``gt.policy`` picks the vehicle's control policy (default: the run's ``--policy``).
 """
 
 from __future__ import annotations
@@ -14,14 +16,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable
 
-from gt_plugin.control import (CONTROLLERS, Controller, ControllerConfig, UnknownControllerError,
-                               controller_kind)
+from gt_plugin.control import (CONTROLLERS, POLICY_NAMES, Controller, ControllerConfig,
+                               PolicyOptions, UnknownControllerError, controller_kind)
 from gt_plugin.game import PARAM_FIELDS, GameParams
+from gt_plugin.paramsets import ParamSet
 
 __all__ = ["SpecError", "GameSpec", "parse_spec", "check_step", "scan_route_files"]
 
 _MEASURED = {"crossing_angle_rad"}
-_META = {"controller", "role"}
+_META = {"controller", "role", "policy"}
 
 
 class SpecError(Exception):
@@ -30,11 +33,28 @@ class SpecError(Exception):
 
 @dataclass(frozen=True)
 class GameSpec:
-    """A game-controlled vehicle's controller choice and parameters (controller scale)."""
+    """A game-controlled vehicle's controller, parameters (controller scale) and policy.
+
+    Attributes
+    ----------
+    controller, role
+        Its controller's name and role ('-' for none).
+    params
+        Its game parameters: the set's base, derived actions, then its ``gt.*`` overrides.
+    policy
+        Its control policy's name.
+    policy_options
+        The policy's options from the parameter set (per-pair safety distances).
+    v_desired_from_world
+        Its desired speed comes from the world each step (the set asks and no ``gt.v_desired_mps``).
+    """
 
     controller: str
     role: str
     params: GameParams
+    policy: str = "paper"
+    policy_options: PolicyOptions = PolicyOptions()
+    v_desired_from_world: bool = False
 
     def build(self) -> Controller:
         """A fresh controller for this vehicle (from the controller registry)."""
@@ -42,16 +62,34 @@ class GameSpec:
             ControllerConfig(self.params, self.role if self.role != "-" else None))
 
 
-def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpec | None:
+def parse_spec(get: Callable[[str], str], who: str, base: GameParams | ParamSet,
+               policy: str = "paper", limits: tuple[float, float] | None = None,
+               scale: float = 1.0) -> GameSpec | None:
     """Read one vehicle's ``gt.*`` parameters through ``get(key) -> str`` ('' when absent).
+
+    Parameters
+    ----------
+    get
+        The vehicle's (or its vType's) generic parameters.
+    who
+        How errors name the vehicle.
+    base
+        The parameter set (or plain parameters) its overrides start from.
+    policy
+        The policy it gets without ``gt.policy``.
+    limits
+        Its vType's (accel, decel) [world m/s^2], for a set that derives the actions from them.
+    scale
+        World metres per controller metre.
 
     Returns ``None`` for a background vehicle (no ``gt.controller``).
 
     Raises
     ------
     SpecError
-        Unknown controller or role, or a non-numeric / out-of-range override.
+        Unknown controller, role or policy, or a non-numeric / out-of-range override.
     """
+    pset = base if isinstance(base, ParamSet) else ParamSet("given", base)
     ctrl = get("gt.controller").strip()
     if not ctrl:
         return None
@@ -67,16 +105,31 @@ def parse_spec(get: Callable[[str], str], who: str, base: GameParams) -> GameSpe
     elif role:
         raise SpecError(f"{who}: gt.role {role!r} is only for vehicles whose controller takes a "
                         f"role ({', '.join(_with_roles())})")
+    pol = get("gt.policy").strip() or policy
+    if pol not in POLICY_NAMES:
+        raise SpecError(f"{who}: gt.policy {pol!r} is not one of {', '.join(POLICY_NAMES)}")
     overrides = {}
     for name in PARAM_FIELDS:
         raw = get(f"gt.{name}").strip()
         if raw:
             overrides[name] = _value(name, raw, who)
+    derived: dict[str, object] = {}
+    if limits is not None and "actions_mps2" not in overrides:
+        acts = pset.actions_for(limits[0], limits[1], scale)
+        if acts is not None:
+            derived["actions_mps2"] = acts
     try:
-        params = base.with_overrides(**overrides)
+        params = pset.base.with_overrides(**derived) if derived else pset.base
+    except (KeyError, ValueError) as exc:
+        raise SpecError(f"{who}: its vType's accel/decel give no usable actions_mps2: "
+                        f"{exc.args[0]}") from None
+    try:
+        params = params.with_overrides(**overrides)
     except (KeyError, ValueError) as exc:
         raise SpecError(f"{who}: gt.{_field_of(exc, overrides)}: {exc.args[0]}") from None
-    return GameSpec(ctrl, role or "-", params)
+    return GameSpec(ctrl, role or "-", params, pol,
+                    PolicyOptions(pset.d_safe_margin_m),
+                    pset.v_desired_from_world and "v_desired_mps" not in overrides)
 
 
 def check_step(spec: GameSpec, step_s: float, who: str) -> None:
@@ -122,7 +175,7 @@ def _field_of(exc: Exception, overrides: dict) -> str:
     return next(iter(overrides), "?")
 
 
-def scan_route_files(files: Iterable[Path], base: GameParams) -> None:
+def scan_route_files(files: Iterable[Path], base: GameParams | ParamSet) -> None:
     """Check every ``gt.*`` parameter written in route files before the simulation starts.
 
     Catches what the per-vehicle reading cannot: a misspelt key (``gt.v_desired``) is invisible to
