@@ -16,11 +16,12 @@ from typing import IO, Sequence
 
 from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
 from gt_plugin.data import shipped_demo
-from gt_plugin.game import GameParams
+from gt_plugin.control import POLICY_NAMES
 from gt_plugin.geometry import PathError
 from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
 from gt_plugin.measure.listener import StepListener
 from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS, TraceRow
+from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.loop import LoopOptions, run_loop
@@ -49,8 +50,21 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=int, help="SUMO's random seed")
     ap.add_argument("--end", type=float, help="stop at this simulation time [s]")
     ap.add_argument("--scale", type=float, default=10.0,
-                    help="SUMO metres per controller metre (default 10: the QCar's 1/10 scale)")
+                    help="SUMO metres per controller metre (default 10: the QCar's 1/10 scale; "
+                         "1 for real networks with --params full-scale)")
+    add_params_and_policy(ap)
     return ap
+
+
+def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
+    """The two options every command line shares: the parameter set and the policy."""
+    ap.add_argument("--params", default="paper", metavar="NAME|FILE.toml",
+                    help=f"base game parameters of every game vehicle: a shipped set "
+                         f"({', '.join(SHIPPED_SETS)}) or a TOML file; gt.* keys still override "
+                         "per vehicle (default paper)")
+    ap.add_argument("--policy", default="paper", choices=POLICY_NAMES,
+                    help="control policy of game vehicles without gt.policy: paper (the paper's "
+                         "algorithm) or safe (plus deadlock breaking); default paper")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -70,12 +84,13 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(f"--end {args.end}: must be a finite number > 0")
     check_output_path(args.output, "--output")
     check_output_path(args.trace, "--trace")
-    base = GameParams()
     try:
+        pset = load_params(args.params)
         cfg = read_config(args.config if args.config is not None else shipped_demo())
-        scan_route_files(cfg.route_files, base)
-    except (SumoConfigError, SpecError) as exc:
+        scan_route_files(cfg.route_files, pset)
+    except (SumoConfigError, SpecError, ParamSetError) as exc:
         raise UserError(str(exc)) from None
+    base = pset.base
 
     from gt_plugin.sumo.world import SumoStartError, SumoWorld, sumo_binary_env
 
@@ -125,8 +140,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         fleet = FleetRecorder(on_done)
         listeners.append(fleet)
         try:
-            end_t = run_loop(world, LoopOptions(scale=args.scale, params=base, end_s=args.end),
-                             listeners)
+            end_t = run_loop(world, LoopOptions(scale=args.scale, params=pset, end_s=args.end,
+                                                policy=args.policy), listeners)
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
     finally:
@@ -144,13 +159,24 @@ def _print_summary(config: Path, end_s: float, rows: list[VehicleSummary]) -> No
         print("  no vehicle carries gt.controller: nothing was game-controlled")
         return
     head = (f"  {'vehicle':14s} {'controller':11s} {'role':8s} {'min_dist_m':>10s} "
-            f"{'avg_mps':>8s} {'decisions':>9s} {'p95_us':>7s} {'collision':>9s}  crossed_first")
+            f"{'avg_mps':>8s} {'decisions':>9s} {'p95_us':>7s} {'collision':>9s} "
+            f"{'stuck_s':>7s}  crossed_first")
     print(head)
-    for s in rows:
+    shown = rows if len(rows) <= 40 else sorted(
+        rows, key=lambda s: (not s.collision, -s.max_standstill_s, s.vehicle))[:40]
+    for s in shown:
         print(f"  {s.vehicle:14s} {s.controller:11s} {s.role:8s} {s.min_distance_m:10.3f} "
               f"{s.avg_speed_mps:8.3f} {s.decisions:9d} {s.decision_p95_us:7.1f} "
-              f"{'YES' if s.collision else 'no':>9s}  {s.crossed_first}")
-    print("  (distances and speeds in controller units: SUMO metres / --scale)")
+              f"{'YES' if s.collision else 'no':>9s} {s.max_standstill_s:7.1f}  "
+              f"{s.crossed_first}")
+    if len(rows) > len(shown):
+        print(f"  ... {len(rows) - len(shown)} more (collisions and the longest standing shown; "
+              "all in --output)")
+    n_coll = sum(s.collision for s in rows)
+    stuck = max((s.max_standstill_s for s in rows), default=0.0)
+    print(f"  {n_coll} game vehicle(s) in a collision; longest standstill in a game {stuck:.1f} s")
+    print("  (distances and speeds in controller units: SUMO metres / --scale; stuck_s: the "
+          "longest it stood still while in a game)")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-from gt_plugin.control.policy import cleared
+from gt_plugin.control.policy import REST_SPEED_MPS, cleared
 from gt_plugin.geometry import Body, footprints_overlap
 from gt_plugin.measure.listener import DecisionSample, StepSnapshot, VehicleSample
 from gt_plugin.measure.metrics import summarise_latency
@@ -36,6 +36,7 @@ class VehicleSummary:
     crossed_first: str
     clear_time_s: float
     sim_end_s: float
+    max_standstill_s: float = 0.0
 
 
 @dataclass
@@ -51,17 +52,23 @@ class _Record:
     collision: bool = False
     partner: str | None = None
     conflict_at: tuple[str, float] | None = None  # (lane, position) where it meets the partner
+    clear_after_m: float = 0.0  # past that point by this much, it has cleared it
     crossed: dict[str, float] = field(default_factory=dict)
+    still_since: float = math.nan
+    max_still_s: float = 0.0
 
 
 class FleetRecorder:
     """Per game vehicle: closest approach, speed, decision times, collisions, crossing order.
 
     - ``min_distance_m``: centre to centre, to the vehicles it played with;
-    - ``collision``: the simulator reported one involving it, or its footprint overlapped any
-      vehicle's;
-    - ``crossed_first``: who first passed the conflict point it shares with its first partner
-      (``+``-joined if at once; ``none``), and ``clear_time_s`` when it passed it itself.
+    - ``collision``: the simulator reported one involving it, or its footprint overlapped that of
+      a vehicle in its view (the simulator checks the rest);
+    - ``crossed_first``: who first *cleared* the conflict point it shares with its first partner
+      (centre past it by half its own length plus half the other's width; ``+``-joined if at
+      once; ``none``), and ``clear_time_s`` when it cleared it itself;
+    - ``max_standstill_s``: the longest it stood still (below ``REST_SPEED_MPS``) while in a game
+      (playing with partners, or held for one).
 
     A vehicle's summary is made when it leaves (or at the end) and handed to ``on_done``.
     """
@@ -97,32 +104,41 @@ class FleetRecorder:
         k = snap.scale
         gid = d.vehicle_id
         body = Body(me.length_m, me.width_m)
-        for oid, o in snap.vehicles.items():
-            if oid != gid and footprints_overlap(me.pose, body, o.pose, Body(o.length_m,
-                                                                             o.width_m)):
+        view = d.view
+        for e in view.encounters:
+            o = snap.vehicles.get(e.other_id)
+            if o is not None and footprints_overlap(me.pose, body, o.pose,
+                                                    Body(o.length_m, o.width_m)):
                 rec.collision = True
-        for e in d.view.encounters:
             if not e.known:
                 continue
-            gone = cleared(d.view, e)
+            gone = cleared(view, e)
             if rec.partner is None and not gone and me.path is not None:
                 rec.partner = e.other_id  # the first vehicle it plays with: crossing order is
                 rec.conflict_at = me.path.lane_at(me.s_m + e.ego_distance_m)  # about this pair
+                rec.clear_after_m = (view.length_m + e.other_width_m) / 2
             if rec.partner == e.other_id:
-                if e.ego_distance_m < 0 and gid not in rec.crossed:
+                if e.ego_distance_m < -(view.length_m + e.other_width_m) / 2 \
+                        and gid not in rec.crossed:
                     rec.crossed[gid] = d.time_s
-                if e.other_distance_m < 0 and e.other_id not in rec.crossed:
+                if e.other_distance_m < -(e.other_length_m + view.width_m) / 2 \
+                        and e.other_id not in rec.crossed:
                     rec.crossed[e.other_id] = d.time_s
-            if gone:
+            if gone or o is None:
                 continue
-            o = snap.vehicles.get(e.other_id)
-            if o is not None:
-                rec.min_dist_m = min(rec.min_dist_m, math.hypot(me.pose[0] - o.pose[0],
-                                                                me.pose[1] - o.pose[1]) / k)
+            rec.min_dist_m = min(rec.min_dist_m, math.hypot(me.pose[0] - o.pose[0],
+                                                            me.pose[1] - o.pose[1]) / k)
         if rec.conflict_at is not None and gid not in rec.crossed and me.path is not None:
             off = me.path.offset_of(rec.conflict_at[0])
-            if off is None or me.s_m > off + rec.conflict_at[1]:
+            if off is None or me.s_m > off + rec.conflict_at[1] + rec.clear_after_m:
                 rec.crossed[gid] = d.time_s  # also when the partner has gone
+        in_game = bool(d.decision.partners) or d.decision.held
+        if in_game and me.speed_mps < REST_SPEED_MPS:
+            if not math.isfinite(rec.still_since):
+                rec.still_since = d.time_s
+            rec.max_still_s = max(rec.max_still_s, d.time_s - rec.still_since)
+        else:
+            rec.still_since = math.nan
         rec.decision_us.append(d.decision_us)
         rec.speed_sum += me.speed_mps / k
         rec.steps += 1
@@ -141,7 +157,8 @@ class FleetRecorder:
             avg_speed_mps=rec.speed_sum / rec.steps if rec.steps else math.nan,
             decisions=lat.decisions, decision_mean_us=lat.mean_us, decision_p95_us=lat.p95_us,
             decision_max_us=lat.max_us, collision=rec.collision, crossed_first=crossed_first,
-            clear_time_s=rec.crossed.get(vid, math.nan), sim_end_s=t_end)
+            clear_time_s=rec.crossed.get(vid, math.nan), sim_end_s=t_end,
+            max_standstill_s=rec.max_still_s)
         self.summaries.append(s)
         if self._on_done:
             self._on_done(s)

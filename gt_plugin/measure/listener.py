@@ -8,8 +8,7 @@ loops themselves only observe, decide and command.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Iterable, Mapping, Protocol
+from typing import Iterable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import Decision, EgoView
 from gt_plugin.geometry import Path
@@ -18,8 +17,7 @@ __all__ = ["VehicleSample", "DecisionSample", "StepSnapshot", "StepListener", "n
            "cleanup"]
 
 
-@dataclass(frozen=True)
-class VehicleSample:
+class VehicleSample(NamedTuple):
     """One vehicle at the snapshot's time (world units: m, m/s; heading in rad, math convention).
 
     Attributes
@@ -55,8 +53,7 @@ class VehicleSample:
     lane_pos_m: float = float("nan")
 
 
-@dataclass(frozen=True)
-class DecisionSample:
+class DecisionSample(NamedTuple):
     """One decision of a game vehicle.
 
     Attributes
@@ -87,8 +84,7 @@ class DecisionSample:
     step_us: float = float("nan")
 
 
-@dataclass(frozen=True)
-class StepSnapshot:
+class StepSnapshot(NamedTuple):
     """Everything a listener sees of one step.
 
     Attributes

@@ -36,4 +36,4 @@ RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_r
 # One row per game vehicle of a run (gt_plugin.run --output); units are the controller's.
 SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
-                   "collision", "crossed_first", "clear_time_s", "sim_end_s")
+                   "collision", "crossed_first", "clear_time_s", "sim_end_s", "max_standstill_s")

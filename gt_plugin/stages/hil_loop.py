@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Callable, Iterable
 
 import numpy as np
@@ -226,7 +226,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
                 t_tick = clock_ns()
                 sample = _tick(cars[vid], t, cars, background, conflicts, params, clock_ns)
                 if sample is not None and active:
-                    pending.append(replace(sample, step_us=(clock_ns() - t_tick) / 1000.0))
+                    pending.append(sample._replace(step_us=(clock_ns() - t_tick) / 1000.0))
             t_end = t_step + dt
             for car in cars.values():
                 car.driver.advance_to(t_end)
@@ -317,30 +317,32 @@ def _view(car: _Car, me_s: float, speed_mps: float, t: float, cars: dict[str, _C
           params: HilParams) -> tuple[EgoView | None, str]:
     """What the car knows (SUMO units), or (None, reason) when a peer's state is stale."""
     scale = params.scale
-    others: list[tuple[str, Path, float, DelayedLink, float, float]] = []
+    others: list[tuple[str, Path, float, DelayedLink, float, float, bool, str, str]] = []
     for oid, other in cars.items():
-        if oid != car.vid:
+        if oid != car.vid:  # a car declares its role and policy once, with its first message
             others.append((oid, other.path, other.s0_sumo, other.link, other.length_m,
-                           other.width_m))
+                           other.width_m, True, other.spec.role if other.spec.role != "-" else "",
+                           other.policy.name))
     for oid, b in background.items():
         if b.path is not None:
-            others.append((oid, b.path, b.s0_sumo, b.link, b.length_m, b.width_m))
+            others.append((oid, b.path, b.s0_sumo, b.link, b.length_m, b.width_m, False, "", ""))
     encounters = []
-    for oid, path, s0, link, length, width in others:
+    for oid, path, s0, link, length, width, is_game, role, pol in others:
         c = conflicts.get(car.vid, car.path, oid, path)
         if c is None:
             continue
         msg = link.receive(t)
         if msg is None:  # no word from it yet
             encounters.append(Encounter(oid, c.s_a - me_s, math.nan, math.nan, c.angle_rad,
-                                        length, width, known=False))
+                                        length, width, known=False, other_is_game=is_game))
             continue
         stale = check_age(t - msg.sent_s, params.watchdog)
         if stale:
             return None, stale
         encounters.append(Encounter(oid, c.s_a - me_s,
                                     c.s_b - (s0 + scale.to_sumo_m(msg.position_m)),
-                                    scale.to_sumo_mps(msg.speed_mps), c.angle_rad, length, width))
+                                    scale.to_sumo_mps(msg.speed_mps), c.angle_rad, length, width,
+                                    other_is_game=is_game, other_role=role, other_policy=pol))
     max_acc, max_dec = car.limits
     return EgoView(car.vid, scale.to_sumo_mps(speed_mps), car.length_m, car.width_m,
                    scale.sumo_m_per_qcar_m, max_acc, max_dec, tuple(encounters)), ""

@@ -1,9 +1,14 @@
 """The ideal stage: two vehicles in the controller's own kinematic model (the paper's MATLAB stage).
 
 Each vehicle runs its own controller with itself as ego, from the true current states, and both
-move by the model's Euler update ``v <- max(v + u dt, 0); d <- d - v dt``. No noise, no lag. The
-pair plays its game at every step from start to end, as the paper's simulation does: there is no
-network, so no vehicle ever leaves the game.
+move by the model's Euler update ``v <- max(v + u dt, 0); d <- d - v dt``. No noise, no lag.
+
+With the ``paper`` policy the pair plays its game at every step from start to end, as the paper's
+simulation does (there is no network, so no vehicle ever leaves the game): the controllers are
+called directly, which is what Table I measures. With any other policy each game vehicle decides
+through that policy (:mod:`gt_plugin.control`) from an :class:`~gt_plugin.control.EgoView` of the
+two straight paths (in full-scale units, 10 metres per QCar metre, as the SUMO stage gives them),
+exactly as the SUMO and hil loops do.
 """
 
 from __future__ import annotations
@@ -13,7 +18,8 @@ import time
 from dataclasses import dataclass
 from typing import Callable, ClassVar
 
-from gt_plugin.control import Controller, Partner
+from gt_plugin.control import (Controller, EgoView, Encounter, Partner, VehiclePolicy,
+                               make_policy)
 from gt_plugin.game import VehicleState
 from gt_plugin.geometry import QCAR2_BODY, Body, pose
 from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
@@ -26,7 +32,8 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
                   obstacle_init: VehicleState, duration_s: float, dt_s: float = 0.1,
                   crossing_angle_rad: float = math.pi / 2, body: Body = QCAR2_BODY,
                   latency_skip_s: float = 0.0,
-                  clock_ns: Callable[[], int] = time.perf_counter_ns) -> PairResult:
+                  clock_ns: Callable[[], int] = time.perf_counter_ns,
+                  policy: str = "paper") -> PairResult:
     """Run two vehicles through one intersection in the kinematic model.
 
     Parameters
@@ -47,6 +54,9 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
         Decisions before this time are left out of the latency figures.
     clock_ns
         The clock that times each decision (inject a fake one for byte-identical traces).
+    policy
+        ``paper``: the controllers are called directly every step. Otherwise the policy of that
+        name decides for each game vehicle from its view of the pair.
 
     Returns
     -------
@@ -59,6 +69,8 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
     ctrls = (ego, obstacle)
     angles = (0.0, crossing_angle_rad)
     rec = PairRecorder(body, body)
+    policies: list[VehiclePolicy | None] = [
+        make_policy(policy, c) if policy != "paper" and c.is_game else None for c in ctrls]
     for k in range(steps + 1):
         t = round(k * dt_s, 9)
         rec.poses(t, pose(states[0].distance_m, angles[0]), pose(states[1].distance_m, angles[1]))
@@ -70,9 +82,15 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
         accels = [0.0, 0.0]
         for i in (0, 1):
             me, other = states[i], states[1 - i]
+            pol = policies[i]
             t0 = clock_ns()
-            accels[i] = float(ctrls[i].decide(me, (Partner(me.distance_m, other,
-                                                           crossing_angle_rad),)))
+            if pol is None:
+                accels[i] = float(ctrls[i].decide(me, (Partner(me.distance_m, other,
+                                                               crossing_angle_rad),)))
+            else:
+                accels[i] = pol.decide(_view(PAIR_NAMES[i], PAIR_NAMES[1 - i], me, other,
+                                             crossing_angle_rad, body, t, ctrls[1 - i],
+                                             policies[1 - i])).accel_mps2 / WORLD_SCALE
             elapsed_us = (clock_ns() - t0) / 1000.0 if ctrls[i].is_game else math.nan
             rec.vehicle(t, PAIR_NAMES[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
                         accels[i], elapsed_us)
@@ -84,10 +102,35 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
     return rec.result(latency_skip_s)
 
 
+WORLD_SCALE = 10.0  # the policy sees the pair as the SUMO stage does: full-scale metres, 1:10
+
+
+def _view(me_id: str, other_id: str, me: VehicleState, other: VehicleState, angle: float,
+          body: Body, t: float, other_ctrl: Controller,
+          other_policy: VehiclePolicy | None) -> EgoView:
+    """What one of the pair knows in the kinematic model: the true states, in the full-scale
+    world units the SUMO and hil stages give the policy (``WORLD_SCALE`` metres per QCar metre),
+    so that its world-unit thresholds mean the same on every stage."""
+    k = WORLD_SCALE
+    role = getattr(other_ctrl, "role", "") if other_ctrl.is_game else ""
+    e = Encounter(other_id, me.distance_m * k, other.distance_m * k, other.speed_mps * k, angle,
+                  body.length_m * k, body.width_m * k, other_is_game=other_ctrl.is_game,
+                  other_role=role, other_policy=other_policy.name if other_policy else "")
+    return EgoView(me_id, me.speed_mps * k, body.length_m * k, body.width_m * k, k,
+                   encounters=(e,), time_s=t)
+
+
 @dataclass(frozen=True)
 class IdealStage:
-    """The ideal stage of the batch: no options (deterministic; the seed is not used)."""
+    """The ideal stage of the batch (deterministic; the seed is not used).
 
+    Attributes
+    ----------
+    policy
+        The control policy of the game vehicles (``paper``: the controllers called directly).
+    """
+
+    policy: str = "paper"
     name: ClassVar[str] = "ideal"
 
     def run_case(self, case: CaseSpec, seed: int, latency_skip_s: float = 0.0) -> PairResult:
@@ -95,4 +138,5 @@ class IdealStage:
         p = case.params
         return simulate_pair(build_controller(case.ego, p), build_controller(case.obstacle, p),
                              case.ego.initial_state, case.obstacle.initial_state, case.duration_s,
-                             p.dt_s, p.crossing_angle_rad, latency_skip_s=latency_skip_s)
+                             p.dt_s, p.crossing_angle_rad, latency_skip_s=latency_skip_s,
+                             policy=self.policy)

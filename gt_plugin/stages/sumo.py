@@ -7,14 +7,12 @@ by the shared pair recorder from each step's snapshot, the same way as the other
 
 from __future__ import annotations
 
-import math
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, ClassVar
 
-from gt_plugin.game import GameParams
 from gt_plugin.geometry import Body, PathError
 from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
@@ -81,7 +79,7 @@ def run_case_in_sumo(case: CaseSpec, folder: Path, seed: int = 0,
     sumo_binary_env()
     world = SumoWorld(cfg, ["--seed", str(seed), *SUMO_CASE_ARGS])
     try:
-        run_loop(world, LoopOptions(scale=k, params=GameParams(), end_s=case.duration_s,
+        run_loop(world, LoopOptions(scale=k, end_s=case.duration_s,
                                     policy=policy), [listener], clock_ns=clock_ns)
     finally:
         world.close()

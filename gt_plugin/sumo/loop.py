@@ -3,19 +3,21 @@
 Each SUMO step:
 
 1. every vehicle is observed (lane, position, speed, pose; type sizes once) and its path through
-   the lanes is built once (rebuilt after a lane change);
-2. for each game vehicle the loop describes what it knows, an :class:`~gt_plugin.control.EgoView`:
-   every vehicle whose path crosses its own inside a junction ahead (the conflict point's distance
-   along each path, speeds, the crossing angle from the lane shapes), in SUMO units with the scale
-   to the controller's; the one control policy (:mod:`gt_plugin.control.policy`) turns it into an
-   acceleration;
-3. the command is exact: speed mode 0 and ``setSpeed(v + a dt)`` (the policy has applied the vType's
-   accel / decel). SUMO's car-following is off for game vehicles, so they do not brake for a
-   slower leader on their own lane;
-4. step listeners (:mod:`gt_plugin.measure.listener`) get the step's snapshot.
+   the lanes is built once (rebuilt after a lane change), with the links it takes through
+   junctions (:class:`~gt_plugin.geometry.junctions.LinkTable`);
+2. every vehicle that can reach a junction within the game's horizon is put in that junction's
+   index (of the vehicles approaching on one lane only the front one: the rest are behind it);
+3. for each game vehicle the loop describes what it knows, an :class:`~gt_plugin.control.EgoView`:
+   the vehicles of the junctions it will use whose links cross or merge with its own (the
+   conflict point's distance along each path, speeds, the crossing angle from the lane shapes,
+   right of way and signal states), in SUMO units with the scale to the controller's; the one
+   control policy (:mod:`gt_plugin.control.policy`) turns it into an acceleration;
+4. the command is ``setSpeed(v + a dt)`` under speed mode 55 (``gt_plugin.sumo.world.SPEED_MODE``):
+   SUMO still bounds it by its safe speed behind the vehicle ahead and brakes for red lights;
+5. step listeners (:mod:`gt_plugin.measure.listener`) get the step's snapshot.
 
-The controller works in the paper's QCar units: states cross the boundary through one scale factor
-(SUMO metres per controller metre; time unchanged), inside the policy.
+The cost per step is linear in the number of vehicles: a game vehicle only looks at the vehicles
+indexed at its own junctions.
 """
 
 from __future__ import annotations
@@ -23,17 +25,22 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Iterable
+from typing import Callable, Iterable, NamedTuple
 
-from gt_plugin.control import EgoView, Encounter, VehiclePolicy, make_policy
+from gt_plugin.control import (EgoView, Encounter, MutualEncounter, VehiclePolicy, make_policy,
+                               reach_m)
 from gt_plugin.game import GameParams, warm_up
-from gt_plugin.geometry import ConflictCache, Path, PathError, build_path, centre_s
+from gt_plugin.geometry import Path, PathError, build_path, lane_path
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, passages_ahead
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
                                         VehicleSample, cleanup, notify)
+from gt_plugin.paramsets import PAPER, ParamSet
 from gt_plugin.specs import GameSpec, check_step, parse_spec
-from gt_plugin.sumo.world import SumoWorld, VehicleObservation
+from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
 
-__all__ = ["LoopOptions", "run_loop"]
+__all__ = ["LoopOptions", "run_loop", "BLOCKING_SPEED_MPS"]
+
+BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
 
 
 @dataclass(frozen=True)
@@ -45,18 +52,25 @@ class LoopOptions:
     scale
         SUMO metres per controller metre (10 for the QCar's 1/10 scale); time is not scaled.
     params
-        Base game parameters, which each vehicle's ``gt.*`` overrides start from.
+        The parameter set every game vehicle's ``gt.*`` overrides start from.
     end_s
         Stop at this simulation time [s]; ``None``: the configuration's end, else until every
         vehicle has left.
     policy
-        The control policy of every game vehicle (see ``gt_plugin.control.POLICIES``).
+        The control policy of every game vehicle without its own ``gt.policy``.
+    speed_mode
+        SUMO's speed mode for game vehicles (55: see ``gt_plugin.sumo.world.SPEED_MODE``).
+    assign
+        Optional ``vehicle id -> {gt.* key: value}`` for vehicles whose files mark nothing (the
+        traffic experiment's share of game vehicles); consulted when a vehicle departs.
     """
 
     scale: float = 10.0
-    params: GameParams = field(default_factory=GameParams)
+    params: ParamSet = field(default_factory=lambda: PAPER)
     end_s: float | None = None
     policy: str = "paper"
+    speed_mode: int = SPEED_MODE
+    assign: Callable[[str], dict[str, str]] | None = None
 
 
 @dataclass
@@ -65,6 +79,22 @@ class _Game:
 
     spec: GameSpec
     policy: VehiclePolicy
+    limits: tuple[float, float]
+
+
+@dataclass
+class _Track:
+    """A vehicle's path and the links it takes (None: a route the loop cannot follow)."""
+
+    path: Path | None
+    passages: tuple[Passage, ...] = ()
+
+
+class _Here(NamedTuple):
+    """Where a vehicle is this step, on its path."""
+
+    s_m: float
+    reach_m: float
 
 
 def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepListener] = (),
@@ -76,7 +106,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     world
         A started simulation.
     options
-        Scale, base parameters, end time, policy.
+        Scale, parameters, end time, policy.
     listeners
         Step listeners, called after every step's commands with its snapshot, and at the end.
     clock_ns
@@ -99,11 +129,16 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     end_s = options.end_s
     if end_s is None and world.end_time_s() > 0:
         end_s = world.end_time_s()  # the configuration's <end>: libsumo itself steps past it
-    warm_up(options.params)
+    warm_up(options.params.base)
     active = list(listeners)
+    # poses and accelerations are read only for listeners that look at them (not the traffic
+    # experiment's counts, which need speeds only)
+    poses = any(getattr(ls, "wants_poses", True) for ls in active)
     games: dict[str, _Game] = {}
-    paths: dict[str, Path | None] = {}  # None: a background vehicle whose route we cannot follow
-    conflicts = ConflictCache()
+    tracks: dict[str, _Track] = {}
+    links = LinkTable(world)
+    approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
+    index_params = [options.params.base]  # the widest reach any game vehicle's model has
 
     while True:
         t = world.time_s()
@@ -111,30 +146,39 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         present_set = set(present)
         for vid in [v for v in games if v not in present_set]:
             del games[vid]  # arrived, removed or teleported away
-        for vid in [v for v in paths if v not in present_set]:
-            del paths[vid]
-            conflicts.forget(vid)
+        for vid in [v for v in tracks if v not in present_set]:
+            del tracks[vid]
+            approach.pop(vid, None)
         for vid in world.departed_ids():
             if vid in present_set and vid not in games:
-                _register(world, vid, options, dt, games)
+                _register(world, vid, options, dt, games, index_params)
         if end_s is not None and t >= end_s - 1e-9:
             break
         if not present and world.min_expected() == 0:
             break
-        obs = world.observe_all(present)
+        obs = world.observe_all(present, poses)
         for vid, o in obs.items():
-            p = paths.get(vid)
-            if p is None or p.offset_of(o.lane_id) is None:
+            tr = tracks.get(vid)
+            if tr is None or tr.path is None or tr.path.offset_of(o.lane_id) is None:
                 try:
-                    paths[vid] = build_path(world, o.lane_id, world.route_ahead(vid))
+                    path = build_path(world, o.lane_id, world.route_ahead(vid))
+                    if o.lane_id.startswith(":") and vid in approach:
+                        # rebuilt inside a junction: its approach lane names the link it takes
+                        path = lane_path(world, (approach[vid], *path.lanes))
+                    tracks[vid] = _Track(path, links.passages(path))
                 except PathError:
                     if vid in games:
                         raise  # a game vehicle must be able to follow its route
-                    paths[vid] = None  # SUMO drives it; it just cannot be a game partner now
+                    tracks[vid] = _Track(None)  # SUMO drives it; it cannot be a partner now
+            if not o.lane_id.startswith(":"):
+                approach[vid] = o.lane_id
+        here, index = _index(obs, tracks, index_params, scale)
+        signals: dict[str, dict[str, str]] = {}
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
             me = obs[gid]
-            view = _view(world, gid, obs, paths, conflicts, scale)
+            view = _view(world, gid, g, obs, tracks, here, index, links, signals, scale, t,
+                         games)
             t0 = clock_ns()
             d = g.policy.decide(view)
             decision_us = (clock_ns() - t0) / 1000.0
@@ -143,7 +187,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             decisions.append(DecisionSample(gid, t, g.spec.controller, g.spec.role, view, d,
                                             (v_new - me.speed_mps) / dt, decision_us))
         if active:
-            notify(active, StepSnapshot(t, scale, _samples(obs, paths, games),
+            notify(active, StepSnapshot(t, scale, _samples(obs, tracks, here, games),
                                         tuple(decisions), tuple(world.collisions())))
         world.step()
     t_end = world.time_s()
@@ -152,46 +196,153 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
 
 
 def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
-              games: dict[str, _Game]) -> None:
-    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", options.params)
+              games: dict[str, _Game], index_params: list[GameParams]) -> None:
+    if options.assign is not None and not world.parameter(vid, "gt.controller"):
+        for key, value in options.assign(vid).items():
+            world.set_parameter(vid, key, value)
+    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", options.params,
+                      options.policy, world.limits(vid), options.scale)
     if spec is None:
         return
     check_step(spec, dt, f"vehicle {vid!r}")
-    world.take_control(vid)
-    games[vid] = _Game(spec, make_policy(options.policy, spec.build()))
+    world.take_control(vid, options.speed_mode)
+    games[vid] = _Game(spec, make_policy(spec.policy, spec.build(), spec.policy_options),
+                       world.limits(vid))
+    p, widest = spec.params, index_params[0]
+    if reach_m(0.0, p) + p.d_safe_m + 23.0 / p.beta > \
+            reach_m(0.0, widest) + widest.d_safe_m + 23.0 / widest.beta:
+        index_params[0] = p
 
 
-def _view(world: SumoWorld, gid: str, obs: dict[str, VehicleObservation],
-          paths: dict[str, Path | None], conflicts: ConflictCache, scale: float) -> EgoView:
-    """What game vehicle ``gid`` knows: every vehicle whose path crosses its own (SUMO units)."""
+def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
+           index_params: list[GameParams], scale: float
+           ) -> tuple[dict[str, _Here], JunctionIndex]:
+    """Every vehicle's place on its path, and the junctions it can reach within the horizon."""
+    p = index_params[0]
+    # the widest model's reach (``reach_m`` unrolled: v T dt + a_max dt^2 T (T + 1) / 2), plus
+    # the collision term's range; a footprint of slack is added per vehicle
+    horizon_s = p.horizon_steps * p.dt_s
+    fixed = (reach_m(0.0, p) + p.d_safe_m + 23.0 / p.beta) * scale
+    here: dict[str, _Here] = {}
+    index = JunctionIndex()
+    for vid, o in obs.items():
+        tr = tracks[vid]
+        path = tr.path
+        if path is None:
+            continue
+        off = path.offset_of(o.lane_id)
+        if off is None:
+            raise PathError(f"vehicle {vid!r} is on lane {o.lane_id!r}, off its path")
+        s = off + o.lane_pos_m - o.length_m / 2
+        length = o.length_m
+        reach = o.speed_mps * horizon_s + fixed + length
+        here[vid] = _Here(s, reach)
+        for pas in tr.passages:
+            ahead = pas.s_start_m - s
+            if ahead > reach:
+                break
+            if pas.s_start_m + pas.link.length_m + length >= s:
+                index.add(vid, pas, ahead)
+    return here, index
+
+
+def _state(world: SumoWorld, signals: dict[str, dict[str, str]], pas: Passage) -> str:
+    """The link's current signal state ('' if no light controls it), read once a step a lane."""
+    link = pas.link
+    if not link.signalised:
+        return ""
+    states = signals.get(link.from_lane)
+    if states is None:
+        states = signals[link.from_lane] = world.link_states(link.from_lane)
+    return states.get(link.to_lane, "")
+
+
+def _major(pas: Passage, state: str) -> bool:
+    return state == "G" if pas.link.signalised else pas.link.major
+
+
+def _view(world: SumoWorld, gid: str, g: _Game, obs: dict[str, VehicleObservation],
+          tracks: dict[str, _Track], here: dict[str, _Here], index: JunctionIndex,
+          links: LinkTable, signals: dict[str, dict[str, str]], scale: float,
+          t: float, games: dict[str, _Game]) -> EgoView:
+    """What game vehicle ``gid`` knows: the vehicles whose links meet its own (SUMO units)."""
     me = obs[gid]
-    my_path = paths[gid]
-    assert my_path is not None  # a game vehicle's path always builds, or the loop raised
-    s_me = centre_s(my_path, gid, me.lane_id, me.lane_pos_m, me.length_m)
-    encounters = []
-    for oid, other in obs.items():
-        if oid == gid:
-            continue
-        other_path = paths.get(oid)
-        if other_path is None:
-            continue
-        c = conflicts.get(gid, my_path, oid, other_path)
-        if c is None:
-            continue
-        s_other = centre_s(other_path, oid, other.lane_id, other.lane_pos_m, other.length_m)
-        encounters.append(Encounter(oid, c.s_a - s_me, c.s_b - s_other, other.speed_mps,
-                                    c.angle_rad, other.length_m, other.width_m))
-    max_acc, max_dec = world.limits(gid)
+    h = here[gid]
+    found: dict[str, tuple[Encounter, Passage, float]] = {}
+    ahead, room, gap = math.inf, math.inf, math.inf
+    for mine in passages_ahead(tracks[gid].passages, h.s_m, h.reach_m, me.length_m):
+        if ahead == math.inf and mine.s_start_m > h.s_m:
+            # the next junction it has not entered: is there room beyond its exit? Only a slow
+            # vehicle that is already past the junction's start can block it (one still ahead on
+            # the approach is car-following's business, one driving on clears the way)
+            ahead = mine.s_start_m - h.s_m
+            to_start = mine.s_start_m - (h.s_m + me.length_m / 2)  # its front to the start
+            to_exit = mine.s_end_m - (h.s_m + me.length_m / 2)  # ... and to the exit
+            lead = world.leader(gid, to_exit + 2 * me.length_m + 10.0)
+            if lead is not None and lead[1] > to_start and lead[0] in obs \
+                    and obs[lead[0]].speed_mps < BLOCKING_SPEED_MPS:
+                room = lead[1] - to_exit
+        my_state = _state(world, signals, mine)
+        for occ in index.at(mine.link.junction):
+            oid = occ.vehicle_id
+            if oid == gid:
+                continue
+            olink = occ.passage.link
+            if olink.from_lane == mine.link.from_lane and olink is not mine.link:
+                # it left the ego's approach lane on another link: in the way until they part
+                other = obs[oid]
+                rear_past = -occ.to_start_m - other.length_m / 2
+                my_front = mine.s_start_m - (h.s_m + me.length_m / 2)
+                ahead_of_me = -occ.to_start_m > h.s_m - mine.s_start_m  # centre before mine
+                if ahead_of_me and rear_past < links.apart_after(mine.link, olink):
+                    gap = min(gap, my_front + rear_past)
+                continue
+            c = links.conflict(mine.link, olink)
+            if c is None:
+                continue
+            d_me = mine.s_start_m + c.s_a - h.s_m
+            prev = found.get(oid)
+            if prev is not None and prev[0].ego_distance_m <= d_me:
+                continue  # the nearest meeting with a vehicle is the one that matters
+            other = obs[oid]
+            o_state = _state(world, signals, occ.passage)
+            e = Encounter(oid, d_me, occ.to_start_m + c.s_b, other.speed_mps, c.angle_rad,
+                          other.length_m, other.width_m, True, _major(mine, my_state),
+                          _major(occ.passage, o_state), my_state, o_state,
+                          occ.to_start_m <= 0 or other.lane_id.startswith(":"),
+                          oid in games, mine.s_start_m <= h.s_m or me.lane_id.startswith(":"),
+                          oid not in games and world.keeps_right_of_way(oid),
+                          *(_declared(games[oid]) if oid in games else ("", "")))
+            found[oid] = (e, occ.passage, occ.to_start_m)
+    mutual = []
+    if len(found) > 1:
+        items = list(found.values())
+        for a in range(len(items)):
+            ea, pa, ta = items[a]
+            for b in range(a + 1, len(items)):
+                eb, pb, tb = items[b]
+                c = links.conflict(pa.link, pb.link)
+                if c is not None:
+                    mutual.append(MutualEncounter(ea.other_id, eb.other_id, ta + c.s_a,
+                                                  tb + c.s_b, c.angle_rad))
+    max_acc, max_dec = g.limits
+    v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
     return EgoView(gid, me.speed_mps, me.length_m, me.width_m, scale, max_acc, max_dec,
-                   tuple(encounters))
+                   tuple(e for e, _, _ in found.values()), tuple(mutual), t, v_des, ahead, room,
+                   gap)
 
 
-def _samples(obs: dict[str, VehicleObservation], paths: dict[str, Path | None],
-             games: dict[str, _Game]) -> dict[str, VehicleSample]:
+def _declared(g: _Game) -> tuple[str, str]:
+    """What a game vehicle declares of itself: its role and its policy."""
+    return (g.spec.role if g.spec.role != "-" else "", g.policy.name)
+
+
+def _samples(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
+             here: dict[str, _Here], games: dict[str, _Game]) -> dict[str, VehicleSample]:
     out = {}
     for vid, o in obs.items():
-        p = paths.get(vid)
-        s = centre_s(p, vid, o.lane_id, o.lane_pos_m, o.length_m) if p is not None else math.nan
+        h = here.get(vid)
         out[vid] = VehicleSample(vid, vid in games, o.centre_pose(), o.length_m, o.width_m,
-                                 o.speed_mps, o.accel_mps2, p, s, o.lane_id, o.lane_pos_m)
+                                 o.speed_mps, o.accel_mps2, tracks[vid].path,
+                                 h.s_m if h is not None else math.nan, o.lane_id, o.lane_pos_m)
     return out

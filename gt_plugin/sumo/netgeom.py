@@ -37,6 +37,13 @@ class NetLanes:
         return [(c.getToLane().getID(), c.getViaLaneID() or "")
                 for c in self._net.getLane(lane_id).getOutgoing()]
 
+    def link_info(self, from_lane: str, to_lane: str) -> tuple[bool, bool]:
+        """(major, signalised) of the link between two lanes, from the network file."""
+        for c in self._net.getLane(from_lane).getOutgoing():
+            if c.getToLane().getID() == to_lane:
+                return c.getState() == "M", bool(c.getTLSID())
+        return False, False
+
     def edge_lanes(self, edge_id: str) -> Sequence[str]:
         return [ln.getID() for ln in self._net.getEdge(edge_id).getLanes()]
 

@@ -10,19 +10,26 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
-__all__ = ["SumoStartError", "VehicleObservation", "SumoWorld", "sumo_binary_env"]
+__all__ = ["SumoStartError", "VehicleObservation", "SumoWorld", "sumo_binary_env", "SPEED_MODE",
+           "SIGNAL_STATES"]
+
+# Speed mode 55 = 0b0110111: SUMO keeps its safe speed (car-following: no game vehicle runs into
+# the vehicle ahead on its lane), the vType's accel and decel, and braking for red lights; it does
+# not give way at junctions (bit 3 off) nor to foes inside them (bit 5 on), which is the game's job.
+# Measured (docs/sumo.md): the paper's two-car cases come out the same as under mode 0 (where SUMO
+# applies the command exactly and ignores everything), and modes 23 / 31 override the game there.
+SPEED_MODE = 55
+SIGNAL_STATES = frozenset("GgrRyYuoO")  # link states of a link a traffic light controls
 
 
 class SumoStartError(Exception):
     """SUMO refused the configuration; the message carries SUMO's own reason."""
 
 
-@dataclass(frozen=True)
-class VehicleObservation:
+class VehicleObservation(NamedTuple):
     """One vehicle after a step, in SUMO units (m, m/s, degrees: 0 = north, clockwise)."""
 
     vehicle_id: str
@@ -75,6 +82,7 @@ class SumoWorld:
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
         self._lane_cache: dict[str, tuple] = {}
+        self._keeps: dict[str, bool] = {}
 
     def _log_errors(self) -> str:
         try:
@@ -123,6 +131,10 @@ class SumoWorld:
             return v
         return self._ls.vehicletype.getParameter(self._ls.vehicle.getTypeID(vehicle_id), key)
 
+    def set_parameter(self, vehicle_id: str, key: str, value: str) -> None:
+        """Set a generic parameter of the vehicle (e.g. ``gt.controller``)."""
+        self._ls.vehicle.setParameter(vehicle_id, key, value)
+
     def route_ahead(self, vehicle_id: str) -> tuple[str, ...]:
         route = self._ls.vehicle.getRoute(vehicle_id)
         return tuple(route[self._ls.vehicle.getRouteIndex(vehicle_id):])
@@ -145,26 +157,58 @@ class SumoWorld:
             self._vehicle_types[vehicle_id] = t
         return t
 
-    def observe(self, vehicle_id: str) -> VehicleObservation:
-        """One vehicle's state, read with individual calls."""
+    def observe(self, vehicle_id: str, poses: bool = True) -> VehicleObservation:
+        """One vehicle's state, read with individual calls (without ``poses``: lane, position on
+        it and speed only; acceleration and pose NaN)."""
         v = self._ls.vehicle
         length, width, _, _ = self._type(vehicle_id)
+        if not poses:
+            return VehicleObservation(vehicle_id, v.getLaneID(vehicle_id),
+                                      v.getLanePosition(vehicle_id), v.getSpeed(vehicle_id),
+                                      math.nan, math.nan, math.nan, math.nan, length, width)
         x, y = v.getPosition(vehicle_id)
         return VehicleObservation(vehicle_id, v.getLaneID(vehicle_id), v.getLanePosition(vehicle_id),
                                   v.getSpeed(vehicle_id), v.getAcceleration(vehicle_id), x, y,
                                   v.getAngle(vehicle_id), length, width)
 
-    def observe_all(self, vehicle_ids: Sequence[str]) -> dict[str, VehicleObservation]:
-        """Every listed vehicle's state.
+    def observe_all(self, vehicle_ids: Sequence[str],
+                    poses: bool = True) -> dict[str, VehicleObservation]:
+        """Every listed vehicle's state (see :meth:`observe`).
 
         Direct reads, not subscriptions: they measured no faster here, and a subscribed vehicle
         that someone else removes makes libsumo's next step raise.
         """
-        return {vid: self.observe(vid) for vid in vehicle_ids}
+        return {vid: self.observe(vid, poses) for vid in vehicle_ids}
 
-    def take_control(self, vehicle_id: str) -> None:
-        """Speed mode 0: SUMO applies the commanded speed exactly, ignoring right of way."""
-        self._ls.vehicle.setSpeedMode(vehicle_id, 0)
+    def keeps_right_of_way(self, vehicle_id: str) -> bool:
+        """Whether SUMO's junction model makes the vehicle give way by the rules (its vType does
+        not set jmIgnoreFoeProb or jmIgnoreJunctionFoeProb), read once per vType."""
+        tid = self._ls.vehicle.getTypeID(vehicle_id)
+        keeps = self._keeps.get(tid)
+        if keeps is None:
+            vt = self._ls.vehicletype
+            keeps = all(float(vt.getParameter(tid, f"junctionModel.{k}") or 0.0) <= 0.0
+                        for k in ("jmIgnoreFoeProb", "jmIgnoreJunctionFoeProb"))
+            self._keeps[tid] = keeps
+        return keeps
+
+    def leader(self, vehicle_id: str, range_m: float) -> tuple[str, float] | None:
+        """The vehicle ahead within ``range_m`` and the gap to its rear (less the ego's minGap)."""
+        r = self._ls.vehicle.getLeader(vehicle_id, range_m)
+        return (r[0], r[1]) if r and r[0] else None
+
+    def speeds(self) -> dict[str, float]:
+        """Every vehicle's speed [m/s]."""
+        v = self._ls.vehicle
+        return {vid: v.getSpeed(vid) for vid in v.getIDList()}
+
+    def take_control(self, vehicle_id: str, speed_mode: int = SPEED_MODE) -> None:
+        """Command the vehicle's speed from now on, under ``speed_mode`` (see ``SPEED_MODE``)."""
+        self._ls.vehicle.setSpeedMode(vehicle_id, speed_mode)
+
+    def allowed_speed(self, vehicle_id: str) -> float:
+        """The vehicle's lane's speed limit times its speed factor [m/s] (SUMO's desired speed)."""
+        return self._ls.vehicle.getAllowedSpeed(vehicle_id)
 
     def set_speed(self, vehicle_id: str, speed_mps: float) -> None:
         self._ls.vehicle.setSpeed(vehicle_id, speed_mps)
@@ -186,6 +230,14 @@ class SumoWorld:
     def lane_links(self, lane_id: str) -> Sequence[tuple[str, str]]:
         return self._lane(lane_id)[3]
 
+    def link_info(self, from_lane: str, to_lane: str) -> tuple[bool, bool]:
+        """(major: SUMO's link has priority, signalised: a traffic light controls it)."""
+        return self._lane(from_lane)[4].get(to_lane, (False, False))
+
+    def link_states(self, from_lane: str) -> dict[str, str]:
+        """The current state of each link leaving a lane (to lane -> SUMO's state letter)."""
+        return {link[0]: link[5] for link in self._ls.lane.getLinks(from_lane)}
+
     def edge_lanes(self, edge_id: str) -> Sequence[str]:
         return [f"{edge_id}_{i}" for i in range(self._ls.edge.getLaneNumber(edge_id))]
 
@@ -193,7 +245,9 @@ class SumoWorld:
         c = self._lane_cache.get(lane_id)
         if c is None:
             ln = self._ls.lane
+            links = ln.getLinks(lane_id)
             c = (tuple(ln.getShape(lane_id)), ln.getLength(lane_id), ln.getEdgeID(lane_id),
-                 tuple((link[0], link[4]) for link in ln.getLinks(lane_id)))
+                 tuple((link[0], link[4]) for link in links),
+                 {link[0]: (bool(link[1]), link[5] in SIGNAL_STATES) for link in links})
             self._lane_cache[lane_id] = c
         return c

@@ -103,7 +103,7 @@ def test_missed_deadline_acts_only_when_enforced(tmp_path):
 
 
 def test_controller_exception_stops_the_car(tmp_path, monkeypatch):
-    def broken(self, me, partners):
+    def broken(self, me, partners, mutual=(), ego_id=""):
         raise RuntimeError("solver exploded")
 
     monkeypatch.setattr(NashController, "decide", broken)
