@@ -18,17 +18,16 @@ import csv
 import math
 import os
 import sys
-import time
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Callable, Iterable, Iterator, Sequence
+from typing import IO, Callable, Iterator, Sequence
 
 import numpy as np
 
 from gt_plugin.cli import UserError, check_output_path, fail
 from gt_plugin.data import ShippedDataError, scenario_path
 from gt_plugin.game import warm_up
+from gt_plugin.jobs import Progress, ordered, run_dask, run_local
 from gt_plugin.measure.recorder import PairResult
 from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS
 from gt_plugin.scenario import CaseSpec, ScenarioError, load_cases
@@ -133,95 +132,8 @@ def _fmt(x: float) -> str:
     return "nan" if math.isnan(x) else format(x, ".10g")
 
 
-# --- scheduling ------------------------------------------------------------------------------
-
-
-def _ordered(results: Iterable[tuple[int, dict[str, str]]], n: int
-             ) -> Iterator[dict[str, str]]:
-    """Yield rows in task order as soon as all earlier ones are in (results arrive in any order)."""
-    pending: dict[int, dict[str, str]] = {}
-    nxt = 0
-    for idx, row in results:
-        pending[idx] = row
-        while nxt in pending:
-            yield pending.pop(nxt)
-            nxt += 1
-    assert nxt == n and not pending
-
-
-def _local(tasks: list[TrialTask], workers: int) -> Iterator[tuple[int, dict[str, str]]]:
-    if workers <= 1:
-        for i, t in enumerate(tasks):
-            yield i, run_trial(t)
-        return
-    # processes, never threads: libsumo holds one simulation per process
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        futures: dict[Future, int] = {ex.submit(run_trial, t): i for i, t in enumerate(tasks)}
-        for f in as_completed(futures):
-            i = futures[f]
-            try:
-                yield i, f.result()
-            except Exception as exc:  # the worker itself died (e.g. a native crash)
-                yield i, error_row(tasks[i], exc)
-
-
-def _dask(tasks: list[TrialTask], address: str) -> Iterator[tuple[int, dict[str, str]]]:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError:
-        raise UsageError("--scheduler needs Dask: pip install 'gt-sumo[dask]'") from None
-    try:
-        client = Client(address, timeout="10s")
-    except OSError as exc:
-        raise UsageError(f"--scheduler {address}: cannot connect: {exc}") from None
-    try:
-        futures = client.map(run_trial, tasks, pure=False)
-        index = {f.key: i for i, f in enumerate(futures)}
-        for f in dask_completed(futures):
-            i = index[f.key]
-            try:
-                yield i, f.result()
-            except Exception as exc:  # a lost worker
-                yield i, error_row(tasks[i], exc)
-    finally:
-        client.close()
-
-
-class UsageError(Exception):
+class UsageError(UserError):
     """Bad arguments: one line, exit code 2."""
-
-
-class _Progress:
-    """One status line on a terminal (cases, trials, elapsed, remaining); silent otherwise."""
-
-    def __init__(self, total: int, cases: int, stream: IO[str]) -> None:
-        self.total, self.cases, self.stream = total, cases, stream
-        self.on = stream.isatty()
-        self.done = 0
-        self.t0 = time.monotonic()
-
-    def tick(self, row: dict[str, str]) -> None:
-        self.done += 1
-        if not self.on:
-            return
-        el = time.monotonic() - self.t0
-        rem = el / self.done * (self.total - self.done)
-        width = 24
-        fill = int(width * self.done / max(self.total, 1))
-        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} trials "
-                          f"of {self.cases} cases (now {row['scenario']}), elapsed "
-                          f"{_clock(el)}, remaining {_clock(rem)} ")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.on:
-            self.stream.write("\n")
-
-
-def _clock(s: float) -> str:
-    m, sec = divmod(int(s), 60)
-    return f"{m}:{sec:02d}"
 
 
 def _existing(path: Path, batch_seed: int) -> tuple[set[tuple[str, str, str]], int]:
@@ -287,7 +199,7 @@ def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = No
     args = _parser().parse_args(argv)
     try:
         return _run(args, progress_stream or sys.stderr)
-    except (UsageError, UserError, ScenarioError, ShippedDataError, StageError) as exc:
+    except (UserError, ScenarioError, ShippedDataError, StageError) as exc:
         return fail(exc)
 
 
@@ -332,17 +244,17 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
         out.flush()
     source: Callable[[], Iterator[tuple[int, dict[str, str]]]]
     if args.scheduler:
-        source = lambda: _dask(tasks, args.scheduler)  # noqa: E731
+        source = lambda: run_dask(run_trial, tasks, args.scheduler, error_row)  # noqa: E731
     else:
-        source = lambda: _local(tasks, args.workers)  # noqa: E731
-    progress = _Progress(len(tasks), len(cases), progress_stream)
+        source = lambda: run_local(run_trial, tasks, args.workers, error_row)  # noqa: E731
+    progress = Progress(len(tasks), f"trials of {len(cases)} cases", progress_stream)
     failed = failed_before  # error rows kept from before a resume still make the batch fail
     try:
-        for row in _ordered(source(), len(tasks)):
+        for row in ordered(source(), len(tasks)):
             writer.writerow(row)
             out.flush()
             failed += bool(row["error"])
-            progress.tick(row)
+            progress.tick(row["scenario"])
     finally:
         progress.close()
         if out is not sys.stdout:

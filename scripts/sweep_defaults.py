@@ -13,10 +13,8 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import sys
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 from gt_plugin.game import GameParams
 from gt_plugin.data import scenario_path
