@@ -1,0 +1,336 @@
+"""``python -m gt_plugin.traffic CFG --share S``: game vehicles in real traffic against SUMO's own.
+
+For every seed, SUMO's own model runs the configuration's demand (model ``sumo``), and then, for
+every share, the same demand runs with that share of the vehicles game-controlled (model
+``game``): each departing vehicle is drawn with probability ``share`` from a hash of (seed, its
+id), so the same vehicles play at one share whatever else runs. One CSV row per (share, seed,
+model): collisions (unique pairs, by SUMO's type, and how many involve a game vehicle), arrivals,
+mean trip duration and time loss (SUMO's tripinfo), vehicles that stood still through the last
+60 s (gridlock), the longest standstill of a game vehicle in a game, decision time and wall time.
+
+Exit codes: 0 done, 1 a run failed (its row has ``error``), 2 bad input (one line, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import hashlib
+import math
+import os
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Sequence
+
+from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.control import POLICY_NAMES, ROLE_NAMES
+from gt_plugin.jobs import Progress, Row, ordered, run_dask, run_local
+from gt_plugin.measure.listener import StepSnapshot
+from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
+from gt_plugin.specs import SpecError
+from gt_plugin.sumo.config import SumoConfigError, read_config
+
+__all__ = ["TRAFFIC_COLUMNS", "TrafficTask", "selected", "run_task", "main"]
+
+TRAFFIC_COLUMNS = ("network", "share", "seed", "model", "controller", "role", "policy", "params",
+                   "sim_s", "departed", "arrived", "mean_duration_s", "mean_time_loss_s",
+                   "collisions", "collisions_junction", "collisions_lane", "collisions_game",
+                   "standing_last_60s", "game_vehicles", "max_game_standstill_s",
+                   "decision_us_per_vehicle_step", "wall_s", "error")
+GRIDLOCK_WINDOW_S = 60.0
+GAME = ("nash", "stackelberg")
+
+
+def selected(seed: int, vehicle_id: str, share: float) -> bool:
+    """Whether a vehicle is game-controlled at this share (a hash of seed and id, not an RNG
+    stream, so it does not depend on the order vehicles depart in)."""
+    if share >= 1.0:
+        return True
+    h = hashlib.blake2b(f"{seed}:{vehicle_id}".encode(), digest_size=8).digest()
+    return int.from_bytes(h, "big") / 2.0 ** 64 < share
+
+
+@dataclass(frozen=True)
+class TrafficTask:
+    """One run: a configuration, a seed, SUMO's own model (share None) or a share of game cars."""
+
+    config: str
+    seed: int
+    share: float | None
+    duration_s: float
+    controller: str = "nash"
+    role: str = "auto"
+    policy: str = "paper"
+    params: str = "full-scale"
+    scale: float = 1.0
+    extra: tuple[str, ...] = ()
+
+
+@dataclass
+class _Measure:
+    """A step listener (and, for SUMO's own run, fed by hand) of the traffic figures."""
+
+    wants_poses = False  # speeds and collisions are all it reads: the loop skips the rest
+
+    end_s: float
+    game: set[str] = field(default_factory=set)
+    pairs: dict[tuple[str, str], str] = field(default_factory=dict)
+    window_max: dict[str, float] = field(default_factory=dict)
+    present_since: dict[str, float] = field(default_factory=dict)
+    present_at_end: set[str] = field(default_factory=set)
+    seen: set[str] = field(default_factory=set)
+    decision_us: float = 0.0
+    decisions: int = 0
+    max_standstill_s: float = 0.0
+    _still: dict[str, float] = field(default_factory=dict)
+
+    def collisions(self, reported: Sequence[tuple[str, str, str]]) -> None:
+        for a, b, kind in reported:
+            self.pairs.setdefault((min(a, b), max(a, b)), kind)
+
+    def speeds(self, t: float, speeds: dict[str, float]) -> None:
+        self.seen.update(speeds)
+        for vid in speeds:
+            self.present_since.setdefault(vid, t)
+        for vid in [v for v in self.present_since if v not in speeds]:
+            del self.present_since[vid]
+        if t >= self.end_s - GRIDLOCK_WINDOW_S - 1e-9:
+            for vid, v in speeds.items():
+                self.window_max[vid] = max(self.window_max.get(vid, 0.0), v)
+        self.present_at_end = set(speeds)
+
+    def step(self, snap: StepSnapshot) -> bool:
+        self.collisions(snap.collisions)
+        self.speeds(snap.time_s, {vid: v.speed_mps for vid, v in snap.vehicles.items()})
+        for d in snap.decisions:
+            self.game.add(d.vehicle_id)
+            self.decision_us += d.decision_us
+            self.decisions += 1
+            me = snap.vehicles.get(d.vehicle_id)
+            in_game = bool(d.decision.partners) or d.decision.held
+            if me is not None and in_game and me.speed_mps < 0.1:
+                since = self._still.setdefault(d.vehicle_id, d.time_s)
+                self.max_standstill_s = max(self.max_standstill_s, d.time_s - since)
+            else:
+                self._still.pop(d.vehicle_id, None)
+        return True
+
+    def cleanup(self, time_s: float) -> None:
+        pass
+
+    def standing(self) -> int:
+        """Vehicles present through the whole last window that never moved in it."""
+        start = self.end_s - GRIDLOCK_WINDOW_S
+        return sum(1 for v in self.present_at_end
+                   if self.present_since.get(v, math.inf) <= start + 1e-9
+                   and self.window_max.get(v, math.inf) < 0.1)
+
+
+def _tripinfo(path: Path) -> tuple[int, float, float]:
+    if not path.exists() or path.stat().st_size == 0:
+        return 0, math.nan, math.nan
+    root = ET.parse(path).getroot()
+    trips = root.findall("tripinfo")
+    if not trips:
+        return 0, math.nan, math.nan
+    dur = [float(t.get("duration", "nan")) for t in trips]
+    loss = [float(t.get("timeLoss", "nan")) for t in trips]
+    return len(trips), sum(dur) / len(dur), sum(loss) / len(loss)
+
+
+def _fmt(x: object) -> str:
+    if isinstance(x, float):
+        return "nan" if math.isnan(x) else format(x, ".6g")
+    return str(x)
+
+
+def run_task(task: TrafficTask) -> Row:
+    """Run one task; its CSV row (a failure becomes the ``error`` field)."""
+    try:
+        return _run(task)
+    except Exception as exc:  # one failing run must not stop the others
+        return error_row(task, exc)
+
+
+def error_row(task: TrafficTask, exc: BaseException) -> Row:
+    """The row of a run that raised (in its worker, or by killing the worker)."""
+    row = {k: "" for k in TRAFFIC_COLUMNS}
+    row.update(_ids(task))
+    row["error"] = " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__
+    return row
+
+
+def _ids(task: TrafficTask) -> Row:
+    game = task.share is not None
+    return {"network": Path(task.config).stem, "share": _fmt(task.share) if game else "",
+            "seed": str(task.seed), "model": "game" if game else "sumo",
+            "controller": task.controller if game else "", "role":
+            task.role if game and task.controller == "stackelberg" else "",
+            "policy": task.policy if game else "", "params": task.params if game else ""}
+
+
+def _run(task: TrafficTask) -> Row:
+    from gt_plugin.sumo.loop import LoopOptions, run_loop
+    from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
+
+    sumo_binary_env()
+    pset = load_params(task.params)
+    t_wall = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="gt_traffic_") as tmp:
+        trips = Path(tmp) / "tripinfo.xml"
+        args = ["--seed", str(task.seed), "--step-length", str(pset.base.dt_s),
+                "--collision.check-junctions", "true", "--collision.action", "warn",
+                "--tripinfo-output", str(trips), "--no-warnings", "true", *task.extra]
+        world = SumoWorld(Path(task.config), args)
+        try:
+            begin = world.time_s()
+            end = begin + task.duration_s
+            m = _Measure(end)
+            if task.share is None:
+                window = end - GRIDLOCK_WINDOW_S - 1e-9
+                while world.time_s() < end - 1e-9:
+                    world.step()
+                    t = world.time_s()
+                    m.collisions(world.collisions())
+                    # speeds matter only in the last window; before it, who is present
+                    m.speeds(t, world.speeds() if t >= window else
+                             dict.fromkeys(world.vehicle_ids(), 0.0))
+            else:
+                share = task.share
+                role = task.role if task.controller == "stackelberg" else ""
+
+                def assign(vid: str) -> dict[str, str]:
+                    if not selected(task.seed, vid, share):
+                        return {}
+                    return {"gt.controller": task.controller, **({"gt.role": role} if role
+                                                                 else {})}
+
+                run_loop(world, LoopOptions(scale=task.scale, params=pset, end_s=end,
+                                            policy=task.policy, assign=assign), [m])
+            sim = world.time_s() - begin
+        finally:
+            world.close()
+        arrived, mean_dur, mean_loss = _tripinfo(trips)
+    wall = time.perf_counter() - t_wall
+    kinds = list(m.pairs.values())
+    row = _ids(task)
+    row.update({
+        "sim_s": _fmt(sim), "departed": str(len(m.seen)),
+        "arrived": str(arrived), "mean_duration_s": _fmt(mean_dur),
+        "mean_time_loss_s": _fmt(mean_loss), "collisions": str(len(m.pairs)),
+        "collisions_junction": str(sum(k == "junction" for k in kinds)),
+        "collisions_lane": str(sum(k != "junction" for k in kinds)),
+        "collisions_game": str(sum(a in m.game or b in m.game for a, b in m.pairs)),
+        "standing_last_60s": str(m.standing()), "game_vehicles": str(len(m.game)),
+        "max_game_standstill_s": _fmt(m.max_standstill_s) if task.share is not None else "",
+        "decision_us_per_vehicle_step": _fmt(m.decision_us / m.decisions) if m.decisions
+        else "", "wall_s": _fmt(wall), "error": ""})
+    return row
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="python -m gt_plugin.traffic",
+        description="SUMO's own model and a fleet of game vehicles on the same demand; one CSV "
+                    "row per (share, seed, model).",
+        epilog="Options after '--' go to SUMO unchanged (both models).")
+    ap.add_argument("config", type=Path, help="the .sumocfg (its step length is overridden to "
+                                              "the game's dt, 0.1 s)")
+    ap.add_argument("--share", required=True,
+                    help="share(s) of game vehicles, comma-separated, each in (0, 1]")
+    ap.add_argument("--controller", choices=GAME, default="nash",
+                    help="the game vehicles' controller (default nash)")
+    ap.add_argument("--role", choices=ROLE_NAMES, default="auto",
+                    help="a stackelberg fleet's role: auto (from SUMO's right of way, per pair; "
+                         "the default), leader or follower")
+    ap.add_argument("--policy", choices=POLICY_NAMES, default="paper",
+                    help="control policy: paper (the default) or safe (plus deadlock breaking)")
+    ap.add_argument("--params", default="full-scale", metavar="NAME|FILE.toml",
+                    help=f"parameter set: {', '.join(SHIPPED_SETS)} or a TOML file "
+                         "(default full-scale)")
+    ap.add_argument("--scale", type=float, default=1.0,
+                    help="SUMO metres per controller metre (default 1: full scale)")
+    ap.add_argument("--duration", type=float, default=300.0,
+                    help="simulated span from the configuration's begin [s] (default 300)")
+    ap.add_argument("--seeds", type=int, default=1, help="seeds 0..N-1 (default 1)")
+    ap.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 1)),
+                    help="local worker processes (default: the number of cores)")
+    ap.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run on a running Dask distributed scheduler instead")
+    ap.add_argument("--output", type=Path, help="results CSV (default: standard output)")
+    return ap
+
+
+def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
+    """Entry point; returns the exit code."""
+    args_in, extra = split_sumo_args(argv)
+    args = _parser().parse_args(args_in)
+    try:
+        return _main(args, extra, progress_stream or sys.stderr)
+    except (UserError, SumoConfigError, SpecError, ParamSetError) as exc:
+        return fail(exc)
+
+
+def _shares(text: str) -> list[float]:
+    out = []
+    for part in text.split(","):
+        try:
+            v = float(part)
+        except ValueError:
+            raise UserError(f"--share {text}: {part!r} is not a number") from None
+        if not (0.0 < v <= 1.0):
+            raise UserError(f"--share {text}: {v:g} is not in (0, 1]")
+        out.append(v)
+    return out
+
+
+def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
+    shares = _shares(args.share)
+    for name, value, low in (("--seeds", args.seeds, 1), ("--workers", args.workers, 1)):
+        if value < low:
+            raise UserError(f"{name} {value}: must be >= {low}")
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise UserError(f"--duration {args.duration}: must be a finite number > 0")
+    if not (math.isfinite(args.scale) and args.scale > 0):
+        raise UserError(f"--scale {args.scale}: must be a finite number > 0")
+    check_output_path(args.output, "--output")
+    load_params(args.params)
+    cfg = read_config(args.config)
+    tasks: list[TrafficTask] = []
+    for seed in range(args.seeds):
+        common = dict(config=str(cfg.path), seed=seed, duration_s=args.duration,
+                      controller=args.controller, role=args.role, policy=args.policy,
+                      params=args.params, scale=args.scale, extra=tuple(extra))
+        tasks.append(TrafficTask(share=None, **common))  # type: ignore[arg-type]
+        tasks += [TrafficTask(share=s, **common) for s in shares]  # type: ignore[arg-type]
+    out: IO[str] = open(args.output, "w", newline="", encoding="utf-8") if args.output \
+        else sys.stdout
+    writer = csv.DictWriter(out, fieldnames=TRAFFIC_COLUMNS)
+    writer.writeheader()
+    out.flush()
+    source = (run_dask(run_task, tasks, args.scheduler, error_row) if args.scheduler
+              else run_local(run_task, tasks, args.workers, error_row))
+    progress = Progress(len(tasks), "runs", stream)
+    failed = 0
+    try:
+        for row in ordered(source, len(tasks)):
+            writer.writerow(row)
+            out.flush()
+            failed += bool(row["error"])
+            progress.tick(f"{row['model']} {row['share']} seed {row['seed']}")
+    finally:
+        progress.close()
+        if out is not sys.stdout:
+            out.close()
+    if failed:
+        print(f"{failed} run(s) failed (see the error column)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
