@@ -16,7 +16,7 @@ This package knows the QCar and nothing of the game or of SUMO: it imports nothi
 from hil_bridge.driver import QCarDriver
 from hil_bridge.link import DelayedLink, LinkParams, StateMessage
 from hil_bridge.pal_adapter import PalQCar2, QCarUnavailableError
-from hil_bridge.params import HilParams
+from hil_bridge.params import NOISE_SIGMAS, EstimateBounds, HilParams
 from hil_bridge.plant import DrivetrainParams, SensorParams, SimulatedQCar2
 from hil_bridge.protocol import CarTerminatedError, QCar2, ZeroOnExit, stop_and_terminate
 from hil_bridge.scaling import ScaleMap
@@ -25,6 +25,8 @@ from hil_bridge.watchdog import FAULT_KINDS, Fault, WatchdogParams
 
 __all__ = [
     "HilParams",
+    "EstimateBounds",
+    "NOISE_SIGMAS",
     "QCarDriver",
     "DelayedLink",
     "LinkParams",

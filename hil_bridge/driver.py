@@ -14,14 +14,18 @@ it out, tick by tick:
 
 from __future__ import annotations
 
+from dataclasses import replace
+from functools import lru_cache
+from typing import NamedTuple
+
 from hil_bridge.constants import METRES_PER_ENCODER_COUNT
 from hil_bridge.params import HilParams
-from hil_bridge.plant import SimulatedQCar2
+from hil_bridge.plant import SensorParams, SimulatedQCar2
 from hil_bridge.protocol import QCar2, stop_and_terminate
 from hil_bridge.speed_control import SpeedPI
 from hil_bridge.watchdog import Fault, check_sensors
 
-__all__ = ["QCarDriver"]
+__all__ = ["QCarDriver", "BrakingResponse", "braking_response"]
 
 
 class QCarDriver:
@@ -111,3 +115,61 @@ class QCarDriver:
     def close(self) -> None:
         """Zero the commands and terminate the car."""
         stop_and_terminate(self.qcar)
+
+
+class BrakingResponse(NamedTuple):
+    """How a car carries out a held braking command: it stops within
+    ``v * delay_s + v**2 / (2 * decel_mps2)`` from any speed ``v`` up to the loop's top speed
+    [s, m/s^2, QCar units]."""
+
+    delay_s: float
+    decel_mps2: float
+
+
+@lru_cache(maxsize=64)  # a pure function of frozen parameters, costly (~40 ms): once per process
+def braking_response(params: HilParams, accel_mps2: float, brake_mps2: float,
+                     model_dt_s: float) -> BrakingResponse:
+    """Measure the simulated QCar 2's braking under this loop (drivetrain lag, PI, speed
+    reference), exact sensing: the stopping distance of ``brake_mps2`` (< 0) held from several
+    speeds, each reached by holding ``accel_mps2`` (the largest command the controller gives:
+    the throttle it leaves behind lengthens the stop), as a delay and a deceleration that bound
+    every one of them.
+
+    The fit is by least squares over speeds from a tenth of ``v_max_mps`` to all of it; the delay
+    is then raised until the bound covers each measured distance. A controller that assumes the
+    commanded deceleration acts at once would overestimate the QCar's braking about threefold
+    (``docs/robustness.md``).
+    """
+    p = replace(params, sensors=SensorParams.ideal(params.sensors.tach_period_s))
+    speeds = [params.v_max_mps * k / 10 for k in range(1, 11)]
+    dist = []
+    for v0 in speeds:
+        car = SimulatedQCar2(seed=0, drivetrain=p.drivetrain, sensors=p.sensors,
+                             pwm_limit=p.pi.limit)
+        drv = QCarDriver("braking", car, p)
+        drv.start()
+        t, pos, v = 0.0, 0.0, 0.0
+        while v < v0 and t < 60.0:  # up to speed at the top of the reference
+            _, pos, v = drv.sense()
+            drv.drive(accel_mps2, model_dt_s)
+            car.advance(p.period_s)
+            t += p.period_s
+        x0, t0 = pos, t
+        while t - t0 < 60.0:
+            _, pos, v = drv.sense()
+            if v <= 0.0 and t > t0:
+                break
+            drv.drive(brake_mps2, model_dt_s)
+            car.advance(p.period_s)
+            t += p.period_s
+        dist.append(pos - x0)
+    # d = v tau + v^2 c, c = 1 / (2 b): least squares in (tau, c)
+    s11 = sum(v * v for v in speeds)
+    s12 = sum(v ** 3 for v in speeds)
+    s22 = sum(v ** 4 for v in speeds)
+    r1 = sum(v * d for v, d in zip(speeds, dist))
+    r2 = sum(v * v * d for v, d in zip(speeds, dist))
+    det = s11 * s22 - s12 * s12
+    c = max((s11 * r2 - s12 * r1) / det, 1e-9)
+    tau = max([0.0] + [(d - v * v * c) / v for v, d in zip(speeds, dist)])
+    return BrakingResponse(tau, 1.0 / (2.0 * c))

@@ -7,16 +7,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
+from hil_bridge.constants import METRES_PER_ENCODER_COUNT
 from hil_bridge.link import LinkParams
 from hil_bridge.plant import DrivetrainParams, SensorParams
 from hil_bridge.scaling import ScaleMap
 from hil_bridge.speed_control import PIGains
 from hil_bridge.watchdog import WatchdogParams
 
-__all__ = ["HilParams", "SPEED_REFERENCES"]
+__all__ = ["HilParams", "SPEED_REFERENCES", "EstimateBounds", "NOISE_SIGMAS"]
 
 SPEED_REFERENCES = ("one_step", "integrated")
+NOISE_SIGMAS = 3.0  # white noise has no bound: a bound of 3 standard deviations (99.7% a reading)
+
+
+class EstimateBounds(NamedTuple):
+    """Bounds on the errors of what one car knows [QCar m, m/s, s] (see ``HilParams.bounds``)."""
+
+    own_position_m: float
+    own_speed_mps: float
+    other_position_m: float
+    other_speed_mps: float
 
 
 @dataclass(frozen=True)
@@ -92,3 +104,42 @@ class HilParams:
     def with_latency(self, latency_s: float) -> "HilParams":
         """The same loop with the other vehicles' states delayed by ``latency_s``."""
         return replace(self, link=replace(self.link, latency_s=latency_s))
+
+    def bounds(self, own_progress_m: float, own_speed_mps: float, other_progress_m: float,
+               other_speed_mps: float, accel_max_mps2: float) -> EstimateBounds:
+        """Bounds on a car's estimation errors, from this loop's sensing and link parameters.
+
+        A car's progress is its encoder count: off by its odometry scale error (at most the
+        bound, or the fixed error) times the distance, plus a count, plus its motion over the
+        sensors' latency. Its speed is the tach: off by the scale error times the speed, its bias,
+        ``NOISE_SIGMAS`` standard deviations of its noise, a quantum of the count difference and
+        the speed change within one tach period. Another car's reported state carries that car's
+        own errors (its report is its estimate) plus the link's noise; the report's age is known
+        from its stamp, so the latency is not a bound here.
+
+        Parameters
+        ----------
+        own_progress_m, own_speed_mps
+            The car's own estimate [m from its start, m/s].
+        other_progress_m, other_speed_mps
+            The other car's last report [m from its start, m/s].
+        accel_max_mps2
+            Bound on either car's acceleration [m/s^2].
+        """
+        sp, ln = self.sensors, self.link
+        e = abs(sp.odometry_scale_error) if sp.odometry_scale_error is not None \
+            else sp.odometry_scale_error_max
+        e = e / max(1.0 - e, 1e-9)  # the truth from a reading that is (1 + e) times it
+        quantum = METRES_PER_ENCODER_COUNT / sp.tach_period_s
+
+        def pos(progress: float, speed: float) -> float:
+            return e * abs(progress) + METRES_PER_ENCODER_COUNT + speed * sp.latency_s
+
+        def spd(speed: float) -> float:
+            return (e * abs(speed) + abs(sp.tach_bias_mps) + NOISE_SIGMAS * sp.tach_noise_std_mps
+                    + quantum + accel_max_mps2 * (sp.tach_period_s + sp.latency_s))
+
+        return EstimateBounds(
+            pos(own_progress_m, own_speed_mps), spd(own_speed_mps),
+            pos(other_progress_m, other_speed_mps) + NOISE_SIGMAS * ln.position_noise_m,
+            spd(other_speed_mps) + NOISE_SIGMAS * ln.speed_noise_mps)
