@@ -184,6 +184,10 @@ class EgoView(NamedTuple):
     uncertainty
         Bounds on what it does not know (the hil stage's sensing); exact elsewhere. The paper
         policy ignores it; ``safe`` accounts for it.
+    brake_delay_s, brake_decel_mps2
+        How its drivetrain carries out full braking: it stops within ``v * brake_delay_s +
+        v**2 / (2 * brake_decel_mps2)`` (the hil stage measures its QCar's); 0 and inf where the
+        command is carried out as given (SUMO). The paper policy ignores them.
     """
 
     vehicle_id: str
@@ -201,6 +205,8 @@ class EgoView(NamedTuple):
     exit_room_m: float = math.inf
     diverging_gap_m: float = math.inf
     uncertainty: Uncertainty = EXACT
+    brake_delay_s: float = 0.0
+    brake_decel_mps2: float = math.inf
 
 
 class Decision(NamedTuple):

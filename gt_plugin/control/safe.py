@@ -14,8 +14,9 @@ symmetric Nash arrival (case 1A), two followers (3B), four cars arriving togethe
    world units) and since when it has seen each partner stand still. A partner with which it has
    stood still for ``wait_s`` at once joins its *deadlock group*: the game's outcome has been
    mutual yielding that long.
-2. **Order.** The group is served in a fixed order: vehicles already inside the junction first
-   (they must clear it, as in SUMO), then game vehicles before vehicles the world drives (SUMO's
+2. **Order.** The group is served in a fixed order: vehicles already inside the junction, or
+   standing with their footprint across the other's path, first (they must clear it, as in
+   SUMO), then game vehicles before vehicles the world drives (SUMO's
    own keep to SUMO's rules, not to ours: one that has waited this long with us is waiting for
    us), then right of way (SUMO's major link over a minor one, where the world tells it), then
    the lower vehicle id. Every game member sees the same standstills, kinds and ids, so
@@ -116,9 +117,13 @@ class SafePolicy(PaperPolicy):
         self._me_key: tuple[bool, bool, bool, str] | None = None
         self._going = False
         self._yield_since = math.nan
+        self._first_over: set[str] = set()  # partners that keep out of its way, by the rule
 
     def decide(self, view: EgoView) -> Decision:
         self._skipped = frozenset()
+        if self._first_over:  # a partner out of sight, or cleared, starts anew
+            seen = {e.other_id for e in view.encounters if e.known and not cleared(view, e)}
+            self._first_over &= seen
         d = _give_way(view, _keep_clear(view, self._decide(view)))
         return self._filter(view, d)
 
@@ -143,7 +148,8 @@ class SafePolicy(PaperPolicy):
 
         The rule: a hierarchy if the pair has one (a leader and a follower; two ``auto``
         vehicles, by the ``auto`` rule), else the one clearly nearer its conflict point, while
-        the other can still stop before its zone (module docstring)."""
+        the other can still stop before its zone; once first, the ego stays first while it is
+        the nearer of the two (module docstring)."""
         if not (e.other_is_game and e.other_policy == self.name):
             return False
         mine, theirs = getattr(self.controller, "role", ""), e.other_role
@@ -151,8 +157,16 @@ class SafePolicy(PaperPolicy):
             return mine == "leader"
         if mine == theirs == "auto":
             return _ego_leads_auto(view, e)
-        return _clearly_first(view, e, a_mps2, b_mps2,
-                              self._params.dt_s if self._params else 0.0, self.safety)
+        i = e.other_id
+        if i in self._first_over:  # once first, it stays first while it is the nearer
+            if e.ego_distance_m < e.other_distance_m:
+                return True
+            self._first_over.discard(i)
+        if _clearly_first(view, e, a_mps2, b_mps2, self._params.dt_s if self._params else 0.0,
+                          self.safety):
+            self._first_over.add(i)
+            return True
+        return False
 
     def _filter(self, view: EgoView, d: Decision) -> Decision:
         """The safety filter against every vehicle still in the way (module docstring)."""
@@ -244,9 +258,13 @@ class SafePolicy(PaperPolicy):
         for i, since in self._still_since.items():
             if i not in self._group and t - since >= wait:
                 e = by_id[i]
-                self._group[i] = (not e.other_inside, not e.other_is_game, not bool(e.other_major),
-                                  i)
-                mine = (not e.ego_inside, False, not bool(e.ego_major), view.vehicle_id)
+                # "inside": in the junction, or with its footprint already across the other's
+                # path (it stopped in the way): it must clear first, as in SUMO
+                other_in = e.other_inside or e.other_distance_m < (e.other_length_m
+                                                                   + view.width_m) / 2
+                me_in = e.ego_inside or e.ego_distance_m < (view.length_m + e.other_width_m) / 2
+                self._group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
+                mine = (not me_in, False, not bool(e.ego_major), view.vehicle_id)
                 if self._me_key is None or mine < self._me_key:
                     self._me_key = mine
 
@@ -283,7 +301,9 @@ def _clearly_first(view: EgoView, e: Encounter, a_mps2: float, b_mps2: float, dt
         + 2 * unc.other_position_m
     to_entry = e.other_distance_m - unc.other_position_m - drift - clear_o
     v1 = v_o + a_mps2 * (unc.latency_s + dt_s)  # the fastest it may be after this step
-    return to_entry - v1 * dt_s - v1 * v1 / (2 * b_mps2) >= options.clearance_m
+    b = min(b_mps2, view.brake_decel_mps2)  # a partner of the same kind brakes as the ego does
+    stop = v1 * (dt_s + view.brake_delay_s) + v1 * v1 / (2 * b)
+    return to_entry - stop >= options.clearance_m
 
 
 def _gone(view: EgoView, e: Encounter | None) -> bool:

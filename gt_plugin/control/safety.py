@@ -15,9 +15,9 @@ other if either
 
 The filter keeps the game's command when it is safe against every other vehicle; otherwise it
 takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
-closest to the game's; if none is safe, full braking while that still stops the ego before a zone,
-else the command that leaves the zones soonest (it is committed: going through is safer than
-stopping inside). Decisions it changes carry ``note = "filter"``.
+closest to the game's; if none is safe, full braking while that still stops the ego's footprint
+short of the other's path, else the command that leaves the zones soonest (it is committed: going
+through is safer than stopping across the path). Decisions it changes carry ``note = "filter"``.
 
 **What it guarantees, and under which assumptions.** Two vehicles that both run it never occupy
 their zones at once, because (b) cannot hold for both at the same time and (a) keeps a vehicle out
@@ -104,19 +104,27 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     return e.ego_distance_m - clear_me, e.ego_distance_m + clear_me, t_in, d_o + clear_o
 
 
+def _stop_m(view: EgoView, v: float, dt: float, b: float) -> float:
+    """Distance to stand still from speed ``v`` after one more step, braking as it can."""
+    return v * (dt + view.brake_delay_s) + v * v / (2 * b)
+
+
 def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, float]],
           dt: float, b: float, options: SafetyOptions, unc: Uncertainty) -> tuple[bool, float]:
     """Whether command ``u`` is safe against every zone, and its worst margin [s] under (b)."""
     v1 = max(view.speed_mps + unc.own_speed_mps + u * dt, 0.0)  # the fastest it may then be
     v1_low = max(view.speed_mps - unc.own_speed_mps + u * dt, 0.0)  # ... and the slowest
+    lag = view.brake_delay_s  # its drivetrain answers a throttle no sooner than a brake
     worst = math.inf
     ok = True
     for to_entry, to_exit, t_in, _ in zones:
         # (a): after this step, full braking still stops it before its zone
-        if to_entry - v1 * dt - v1 * v1 / (2 * b) >= 0:
+        if to_entry - _stop_m(view, v1, dt, b) >= 0:
             continue
         # (b): going on at max(u, 0) from its slowest speed it leaves before the other comes in
-        t_out = dt + _time_to(to_exit - v1_low * dt, v1_low, max(u, 0.0))
+        rest = to_exit - v1_low * (dt + lag)
+        t_out = dt + lag + _time_to(rest, v1_low, max(u, 0.0)) if rest > 0 else \
+            (to_exit / v1_low if v1_low > 0 else math.inf)
         margin = t_in - t_out - options.headway_s
         worst = min(worst, margin)
         if margin < 0:
@@ -150,7 +158,8 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     zones = [z for z in zones if z[3] > 0]  # the other has left its zone: nothing to keep
     if not zones:
         return accel_mps2, False
-    ok, _ = _safe(view, accel_mps2, zones, dt, b_max, options, unc)
+    b = min(b_max, view.brake_decel_mps2)  # what its drivetrain realises of a full brake
+    ok, _ = _safe(view, accel_mps2, zones, dt, b, options, unc)
     if ok:
         return accel_mps2, False
     lo, hi = -b_max, a_max
@@ -158,13 +167,17 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
                    key=lambda c: (abs(c - accel_mps2), c))
     best, best_margin = lo, -math.inf
     for c in cands:
-        safe, margin = _safe(view, c, zones, dt, b_max, options, unc)
+        safe, margin = _safe(view, c, zones, dt, b, options, unc)
         if safe:
             return c, True
         if margin > best_margin:
             best, best_margin = c, margin
-    # nothing is safe: brake if that still stops it before every zone, else get out soonest
-    v1 = max(view.speed_mps + unc.own_speed_mps - b_max * dt, 0.0)
-    if all(to_entry - v1 * dt - v1 * v1 / (2 * b_max) >= 0 for to_entry, _, _, _ in zones):
+    # nothing is safe: brake, unless braking would leave its footprint across the other's path
+    # (then leave soonest: going through is safer than stopping there); between two filtered
+    # cars both braking is the outcome that ends slowest and soonest
+    v = max(view.speed_mps + unc.own_speed_mps, 0.0)
+    stop = _stop_m(view, v, 0.0, b) if v > 0 else 0.0
+    if all(to_entry + options.clearance_m + unc.own_position_m - stop > 0
+           for to_entry, _, _, _ in zones):
         return lo, True
     return best, True

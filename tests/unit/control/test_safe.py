@@ -145,3 +145,22 @@ def test_two_cars_never_both_find_themselves_first(d_a, d_b, v_a, v_b, pos, spd,
     first_a = _clearly_first(va, ea, 2.6, 4.5, 0.1, SafetyOptions())
     first_b = _clearly_first(vb, eb, 2.6, 4.5, 0.1, SafetyOptions())
     assert not (first_a and first_b)
+
+
+_CTRL = {"nash": lambda: NashController(P),
+         "leader": lambda: StackelbergController(P, is_leader=True),
+         "follower": lambda: StackelbergController(P, is_leader=False)}
+
+
+@settings(max_examples=150, deadline=None)
+@given(kinds=st.tuples(st.sampled_from(sorted(_CTRL)), st.sampled_from(sorted(_CTRL))),
+       d=st.tuples(st.floats(0.6, 2.0), st.floats(0.6, 2.0)),
+       v=st.tuples(st.floats(0.0, 0.5), st.floats(0.0, 0.5)))
+def test_any_pair_of_safe_cars_crosses_without_collision_or_deadlock(kinds, d, v):
+    """Any roles, any start (QCar units: 0.6-2 m out, 0-0.5 m/s): both clear, never touching."""
+    from gt_plugin.game import VehicleState
+    from gt_plugin.stages.ideal import simulate_pair
+
+    m = simulate_pair(_CTRL[kinds[0]](), _CTRL[kinds[1]](), VehicleState(d[0], v[0]),
+                      VehicleState(d[1], v[1]), 25.0, policy="safe").metrics
+    assert not m.collision and m.outcome in ("ego_first", "obstacle_first")
