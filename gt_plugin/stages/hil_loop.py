@@ -29,7 +29,8 @@ from typing import Callable, Iterable
 
 import numpy as np
 
-from gt_plugin.control import Decision, EgoView, Encounter, VehiclePolicy, make_policy
+from gt_plugin.control import (Decision, EgoView, Encounter, Uncertainty, VehiclePolicy,
+                               make_policy)
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import ConflictCache, Path, PathError, build_path, centre_s
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
@@ -38,6 +39,7 @@ from gt_plugin.measure.metrics import LatencySummary, summarise_latency
 from gt_plugin.specs import GameSpec, SpecError, check_step, parse_spec
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation
 from hil_bridge import DelayedLink, Fault, HilParams, QCarDriver, SimulatedQCar2
+from hil_bridge.driver import BrakingResponse, braking_response
 from hil_bridge.protocol import QCar2
 from hil_bridge.watchdog import check_age, check_deadline
 
@@ -79,8 +81,14 @@ class _Car:
     width_m: float
     limits: tuple[float, float]
     next_tick_s: float
+    braking: BrakingResponse  # how its QCar carries out full braking (SUMO units)
     latency: list[tuple[float, float]] = field(default_factory=list)
     truth_at_step: float = 0.0  # true progress [QCar m] at the last SUMO step
+
+    @property
+    def accel_bound_mps2(self) -> float:
+        """The largest acceleration its game commands [QCar m/s^2] (the bound on every car)."""
+        return max(abs(a) for a in self.spec.params.actions_mps2)
 
 
 @dataclass
@@ -256,7 +264,7 @@ def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParam
               params: HilParams, dt: float, rng: np.random.Generator,
               make: Callable[[str, int], QCar2], policy: str, cars: dict[str, _Car],
               background: dict[str, _Background]) -> None:
-    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", base)
+    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", base, policy)
     try:
         path: Path | None = build_path(world, o.lane_id, world.route_ahead(vid))
     except PathError:
@@ -281,9 +289,13 @@ def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParam
     # the car's own link noise: drawn from the car's seed (the stream the seeded results rest on)
     link_rng = np.random.default_rng(np.random.default_rng(car_seed + 1).integers(2 ** 63))
     driver = QCarDriver(vid, make(vid, car_seed), params)
-    car = _Car(vid, spec, make_policy(policy, spec.build()), driver,
-               DelayedLink(params.link, link_rng), path, s0, o.length_m, o.width_m,
-               world.limits(vid), world.time_s() + phase)
+    pol = make_policy(spec.policy, spec.build(), spec.policy_options)
+    acts = spec.params.actions_mps2
+    braking = braking_response(params, max(acts), min(acts), spec.params.dt_s) \
+        if pol.name != "paper" else BrakingResponse(0.0, math.inf)  # the paper ignores it
+    car = _Car(vid, spec, pol, driver, DelayedLink(params.link, link_rng), path, s0, o.length_m,
+               o.width_m, world.limits(vid), world.time_s() + phase,
+               BrakingResponse(braking.delay_s, params.scale.to_sumo_mps2(braking.decel_mps2)))
     driver.start()
     cars[vid] = car
 
@@ -312,10 +324,13 @@ def _samples(cars: dict[str, _Car], background: dict[str, _Background], t: float
     return out
 
 
-def _view(car: _Car, me_s: float, speed_mps: float, t: float, cars: dict[str, _Car],
-          background: dict[str, _Background], conflicts: ConflictCache,
+def _view(car: _Car, me_s: float, pos_m: float, speed_mps: float, t: float,
+          cars: dict[str, _Car], background: dict[str, _Background], conflicts: ConflictCache,
           params: HilParams) -> tuple[EgoView | None, str]:
-    """What the car knows (SUMO units), or (None, reason) when a peer's state is stale."""
+    """What the car knows (SUMO units), or (None, reason) when a peer's state is stale.
+
+    Its uncertainty: the bounds of :meth:`hil_bridge.HilParams.bounds` on its own estimate and
+    on the reports it holds (the largest over them), and the age of the oldest report."""
     scale = params.scale
     others: list[tuple[str, Path, float, DelayedLink, float, float, bool, str, str]] = []
     for oid, other in cars.items():
@@ -327,6 +342,9 @@ def _view(car: _Car, me_s: float, speed_mps: float, t: float, cars: dict[str, _C
         if b.path is not None:
             others.append((oid, b.path, b.s0_sumo, b.link, b.length_m, b.width_m, False, "", ""))
     encounters = []
+    a_bound = car.accel_bound_mps2
+    own = params.bounds(pos_m, speed_mps, 0.0, 0.0, a_bound)
+    unc_other_pos = unc_other_spd = age = 0.0
     for oid, path, s0, link, length, width, is_game, role, pol in others:
         c = conflicts.get(car.vid, car.path, oid, path)
         if c is None:
@@ -339,13 +357,21 @@ def _view(car: _Car, me_s: float, speed_mps: float, t: float, cars: dict[str, _C
         stale = check_age(t - msg.sent_s, params.watchdog)
         if stale:
             return None, stale
+        b = params.bounds(pos_m, speed_mps, msg.position_m, msg.speed_mps, a_bound)
+        unc_other_pos = max(unc_other_pos, b.other_position_m)
+        unc_other_spd = max(unc_other_spd, b.other_speed_mps)
+        age = max(age, t - msg.sent_s)
         encounters.append(Encounter(oid, c.s_a - me_s,
                                     c.s_b - (s0 + scale.to_sumo_m(msg.position_m)),
                                     scale.to_sumo_mps(msg.speed_mps), c.angle_rad, length, width,
                                     other_is_game=is_game, other_role=role, other_policy=pol))
     max_acc, max_dec = car.limits
+    unc = Uncertainty(scale.to_sumo_m(own.own_position_m), scale.to_sumo_mps(own.own_speed_mps),
+                      scale.to_sumo_m(unc_other_pos), scale.to_sumo_mps(unc_other_spd), age)
     return EgoView(car.vid, scale.to_sumo_mps(speed_mps), car.length_m, car.width_m,
-                   scale.sumo_m_per_qcar_m, max_acc, max_dec, tuple(encounters)), ""
+                   scale.sumo_m_per_qcar_m, max_acc, max_dec, tuple(encounters), time_s=t,
+                   uncertainty=unc, brake_delay_s=car.braking.delay_s,
+                   brake_decel_mps2=car.braking.decel_mps2), ""
 
 
 def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Background],
@@ -364,7 +390,7 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
         me_s = car.s0_sumo + scale.to_sumo_m(pos_m)
         t0 = clock_ns()
         try:
-            view, stale = _view(car, me_s, v_m, t, cars, background, conflicts, params)
+            view, stale = _view(car, me_s, pos_m, v_m, t, cars, background, conflicts, params)
             if view is None:
                 fault, kind = stale, "stale_data"
             else:
