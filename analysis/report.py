@@ -59,10 +59,19 @@ def load_results(paths: Sequence[Path]) -> pd.DataFrame:
                                   f"{', '.join(missing)})")
         hardware = (df["stage"] == "hil").any() or df["scenario"].isin(HARDWARE_ONLY_IDS).any()
         df["table"] = "II" if hardware else "I"
+        # a policy other than the paper's is a stage of its own in every table: "hil/safe"
+        other = df["policy"].astype(str) != "paper"
+        df.loc[other, "stage"] = df.loc[other, "stage"] + "/" + df.loc[other, "policy"].astype(str)
         df["source"] = str(p)
         df["error"] = df["error"].fillna("")
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
+
+
+def _stage_key(stage: str) -> tuple[int, str]:
+    """Stages in pipeline order, each policy after the paper's ("hil" before "hil/safe")."""
+    base, _, policy = stage.partition("/")
+    return (STAGE_ORDER.index(base) if base in STAGE_ORDER else len(STAGE_ORDER), policy)
 
 
 def _paper(table: str) -> pd.DataFrame:
@@ -138,7 +147,7 @@ def comparison_md(df: pd.DataFrame) -> str:
     hw = df[(df["table"] == "II") & (df["error"] == "")]
     if hw.empty:
         return ""
-    stages = [s for s in STAGE_ORDER if s in set(hw["stage"])]
+    stages = sorted(set(hw["stage"]), key=_stage_key)
     paper = _paper("II")
     lines = ["## Stage comparison (hardware cases)", "",
              "| case | " + " | ".join(stages) + " | paper (hardware) |",
@@ -225,8 +234,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                  "Outcomes: share of trials. Matches: share of trials whose outcome is the "
                  "paper's behaviour as we read it (scenarios/*.toml).", ""]
         for (table, stage), g in sorted(df.groupby(["table", "stage"]),
-                                        key=lambda kv: (kv[0][0], STAGE_ORDER.index(kv[0][1])
-                                                        if kv[0][1] in STAGE_ORDER else 9)):
+                                        key=lambda kv: (kv[0][0], _stage_key(kv[0][1]))):
             parts.append(table_md(g, table, stage))
         parts.append(comparison_md(df))
         pngs = plot_cases(df, args.traces, args.out) if args.traces else []

@@ -24,12 +24,13 @@ from typing import IO, Callable, Iterator, Sequence
 
 import numpy as np
 
-from gt_plugin.cli import UserError, check_output_path, fail
+from gt_plugin.cli import UserError, add_params_and_policy, check_output_path, fail
 from gt_plugin.data import ShippedDataError, scenario_path
-from gt_plugin.game import warm_up
+from gt_plugin.game import GameParams, warm_up
 from gt_plugin.jobs import Progress, ordered, run_dask, run_local
 from gt_plugin.measure.recorder import PairResult
 from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS
+from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.scenario import CaseSpec, ScenarioError, load_cases
 from gt_plugin.stages import LATENCY_SKIP_S, STAGE_NAMES, Stage, StageError, make_stage
 
@@ -66,7 +67,8 @@ def run_trial(task: TrialTask) -> dict[str, str]:
     """Run one trial and return its CSV row (strings); an exception becomes the ``error`` field."""
     c = task.case
     row = {
-        "scenario": c.id, "stage": task.stage.name, "trial": str(task.trial), "seed": str(task.seed),
+        "scenario": c.id, "stage": task.stage.name, "policy": _policy(task.stage),
+        "trial": str(task.trial), "seed": str(task.seed),
         "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
         "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
         "expected_outcome": c.expected_outcome,
@@ -101,13 +103,18 @@ def error_row(task: TrialTask, exc: BaseException) -> dict[str, str]:
     c = task.case
     row = {k: "" for k in RESULT_COLUMNS}
     row.update({
-        "scenario": c.id, "stage": task.stage.name, "trial": str(task.trial), "seed": str(task.seed),
+        "scenario": c.id, "stage": task.stage.name, "policy": _policy(task.stage),
+        "trial": str(task.trial), "seed": str(task.seed),
         "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
         "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
         "expected_outcome": c.expected_outcome,
         "error": " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__,
     })
     return row
+
+
+def _policy(stage: Stage) -> str:
+    return str(getattr(stage, "policy", "paper"))
 
 
 def trace_name(case_id: str, stage: str, trial: int) -> str:
@@ -191,7 +198,47 @@ def _parser() -> argparse.ArgumentParser:
                     help="run the trials on a running Dask distributed scheduler instead")
     ap.add_argument("--no-timing", action="store_true",
                     help="leave the wall-clock latency columns empty (byte-identical reruns)")
+    add_params_and_policy(ap)
+    ap.add_argument("--noise", type=float, metavar="F",
+                    help="hil stage: multiply every sensing error by F (0: exact sensing; "
+                         "default 1, the shipped sensing model)")
+    ap.add_argument("--latency-ms", type=float, metavar="L",
+                    help="hil stage: latency of the other car's states [ms] (default: the "
+                         "shipped link's)")
     return ap
+
+
+def _stage(args: argparse.Namespace) -> Stage:
+    """The stage the arguments name, with the options it takes; one line for one it does not."""
+    options: dict[str, object] = {"policy": args.policy}
+    if args.stage == "hil":
+        from hil_bridge import HilParams  # only the hil stage knows the QCar
+
+        hp = HilParams()
+        if args.noise is not None:
+            if not (math.isfinite(args.noise) and args.noise >= 0):
+                raise UsageError(f"--noise {args.noise}: must be a finite number >= 0")
+            hp = hp.with_noise(args.noise)
+        if args.latency_ms is not None:
+            if not (math.isfinite(args.latency_ms) and args.latency_ms >= 0):
+                raise UsageError(f"--latency-ms {args.latency_ms}: must be a finite number >= 0")
+            hp = hp.with_latency(args.latency_ms / 1000.0)
+        options["params"] = hp
+    else:
+        for flag, v in (("--noise", args.noise), ("--latency-ms", args.latency_ms)):
+            if v is not None:
+                raise UsageError(f"{flag}: the {args.stage} stage has no sensing model; it "
+                                 "applies to --stage hil only")
+    return make_stage(args.stage, **options)
+
+
+def _base(args: argparse.Namespace) -> GameParams:
+    """The base game parameters the scenario file's own values override (``--params``)."""
+    pset = load_params(args.params)
+    if pset.v_desired_from_world or pset.action_fractions or pset.d_safe_margin_m is not None:
+        raise UsageError(f"--params {args.params}: the set derives values from each SUMO "
+                         "vehicle ([derive]); the batch's pair cases take sets without it")
+    return pset.base
 
 
 def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
@@ -213,8 +260,11 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
     check_output_path(args.output, "--output")
     check_output_path(args.traces, "--traces", folder=True)
     scenarios = scenario_path(args.scenarios)
-    stage = make_stage(args.stage)
-    cases = load_cases(scenarios)
+    stage = _stage(args)
+    try:
+        cases = load_cases(scenarios, _base(args))
+    except ParamSetError as exc:
+        raise UsageError(str(exc)) from None
     if args.only:
         wanted = [x.strip() for x in args.only.split(",") if x.strip()]
         known = {c.id for c in cases}

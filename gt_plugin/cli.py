@@ -1,16 +1,22 @@
-"""What every command line shares: SUMO's pass-through options, one-line user errors, output paths.
+"""What every command line shares: SUMO's pass-through options, one-line user errors, output paths,
+the parameter set and the policy.
 
 A user error is printed as one line on stderr (``error: ...``) with exit code 2 and no traceback.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
 from typing import Sequence
 
-__all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail"]
+from gt_plugin.control import POLICY_NAMES
+from gt_plugin.paramsets import SHIPPED_SETS
+
+__all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail",
+           "add_params_and_policy"]
 
 
 class UserError(Exception):
@@ -58,3 +64,15 @@ def check_output_path(path: Path | None, flag: str, folder: bool = False) -> Non
         raise UserError(f"{flag} {path}: the folder {parent} does not exist")
     if not os.access(parent, os.W_OK):
         raise UserError(f"{flag} {path}: the folder {parent} is not writable")
+
+
+def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
+    """The two options every command line shares: the parameter set and the policy."""
+    ap.add_argument("--params", default="paper", metavar="NAME|FILE.toml",
+                    help=f"base game parameters of every game vehicle: a shipped set "
+                         f"({', '.join(SHIPPED_SETS)}) or a TOML file; gt.* keys still override "
+                         "per vehicle (default paper)")
+    ap.add_argument("--policy", default="paper", choices=POLICY_NAMES,
+                    help="control policy of game vehicles without gt.policy: paper (the paper's "
+                         "algorithm, the default) or safe (robust to estimation error, deadlock "
+                         "breaking, SUMO's right of way, a safety filter)")

@@ -14,14 +14,14 @@ import math
 from pathlib import Path
 from typing import IO, Sequence
 
-from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, fail,
+                           split_sumo_args)
 from gt_plugin.data import shipped_demo
-from gt_plugin.control import POLICY_NAMES
 from gt_plugin.geometry import PathError
 from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
 from gt_plugin.measure.listener import StepListener
 from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS, TraceRow
-from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
+from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.loop import LoopOptions, run_loop
@@ -54,17 +54,6 @@ def _parser() -> argparse.ArgumentParser:
                          "1 for real networks with --params full-scale)")
     add_params_and_policy(ap)
     return ap
-
-
-def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
-    """The two options every command line shares: the parameter set and the policy."""
-    ap.add_argument("--params", default="paper", metavar="NAME|FILE.toml",
-                    help=f"base game parameters of every game vehicle: a shipped set "
-                         f"({', '.join(SHIPPED_SETS)}) or a TOML file; gt.* keys still override "
-                         "per vehicle (default paper)")
-    ap.add_argument("--policy", default="paper", choices=POLICY_NAMES,
-                    help="control policy of game vehicles without gt.policy: paper (the paper's "
-                         "algorithm) or safe (plus deadlock breaking); default paper")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -18,10 +18,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, fail,
+                           split_sumo_args)
 from gt_plugin.data import shipped_demo
 from gt_plugin.game import GameParams
 from gt_plugin.geometry import PathError
+from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
 from gt_plugin.sumo.config import SumoConfigError, read_config
@@ -47,6 +49,7 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--pal", metavar="VEHICLE",
                     help="drive this vehicle with Quanser's real QCar (needs pal and --realtime)")
     ap.add_argument("--faults", type=Path, help="write every watchdog fault to this CSV")
+    add_params_and_policy(ap)
     return ap
 
 
@@ -77,13 +80,27 @@ def _params(args: argparse.Namespace) -> HilParams:
     return p
 
 
+def _base(name: str) -> GameParams:
+    """The base game parameters of ``--params``: QCars take sets without per-vehicle rules."""
+    try:
+        pset = load_params(name)
+    except ParamSetError as exc:
+        raise UserError(str(exc)) from None
+    if pset.v_desired_from_world or pset.action_fractions or pset.d_safe_margin_m is not None:
+        raise UserError(f"--params {name}: the set derives values from each SUMO vehicle "
+                        "([derive], for --scale 1 in gt_plugin.run); the hil stage's QCars take "
+                        "sets without it")
+    return pset.base
+
+
 def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
     if args.pal and not args.realtime:
         raise UserError("--pal drives a real car: it needs --realtime")
     params = _params(args)
     check_output_path(args.faults, "--faults")
+    base = _base(args.params)
     cfg = read_config(args.config if args.config is not None else shipped_demo())
-    scan_route_files(cfg.route_files, GameParams())
+    scan_route_files(cfg.route_files, base)
 
     from gt_plugin.sumo.world import SumoStartError, SumoWorld, sumo_binary_env
 
@@ -103,7 +120,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
         end = args.end if args.end is not None else world.end_time_s()
         if not (end and end > 0):
             raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
-        run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car)
+        run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car,
+                      base=base, policy=args.policy)
     finally:
         world.close()
     if args.faults:

@@ -27,7 +27,7 @@ class TraceRow:
 
 
 # One row per trial of a batch (gt_plugin.batch); units are the controller's.
-RESULT_COLUMNS = ("scenario", "stage", "trial", "seed", "ego_controller", "ego_role",
+RESULT_COLUMNS = ("scenario", "stage", "policy", "trial", "seed", "ego_controller", "ego_role",
                   "obstacle_controller", "obstacle_role", "min_distance_m", "ego_avg_speed_mps",
                   "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
                   "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
