@@ -221,10 +221,17 @@ def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path) -> list[
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for a file that is not a results file)."""
-    ap = argparse.ArgumentParser(prog="python -m analysis.report", description=__doc__.split("\n")[0])
-    ap.add_argument("results", nargs="+", type=Path)
-    ap.add_argument("--out", type=Path, required=True)
-    ap.add_argument("--traces", type=Path, nargs="*", default=[])
+    ap = argparse.ArgumentParser(
+        prog="python -m analysis.report",
+        description="Tables (tables.md) and figures from batch result files, beside the paper's "
+                    "Tables I and II.")
+    ap.add_argument("results", nargs="+", type=Path,
+                    help="result CSVs of gt_plugin.batch (any stages and policies)")
+    ap.add_argument("--out", type=Path, required=True,
+                    help="folder for tables.md and the figures (made if missing)")
+    ap.add_argument("--traces", type=Path, nargs="*", default=[],
+                    help="trace folders of the same batches (their --traces): one figure per "
+                         "stage and case, of the first trial")
     args = ap.parse_args(argv)
     try:
         df = load_results(args.results)

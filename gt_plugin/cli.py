@@ -16,7 +16,7 @@ from gt_plugin.control import POLICY_NAMES
 from gt_plugin.paramsets import SHIPPED_SETS
 
 __all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail",
-           "add_params_and_policy"]
+           "add_params_and_policy", "add_viewer"]
 
 
 class UserError(Exception):
@@ -76,3 +76,13 @@ def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
                     help="control policy of game vehicles without gt.policy: paper (the paper's "
                          "algorithm, the default) or safe (robust to estimation error, deadlock "
                          "breaking, SUMO's right of way, a safety filter)")
+
+
+def add_viewer(ap: argparse.ArgumentParser) -> None:
+    """``--gui`` and ``--traci``: the same loop through TraCI instead of libsumo."""
+    ap.add_argument("--gui", action="store_true",
+                    help="watch the run in sumo-gui (through TraCI; it starts at once and closes "
+                         "at the end); needs a display")
+    ap.add_argument("--traci", action="store_true",
+                    help="run through TraCI with the headless sumo binary, the path --gui takes "
+                         "(default: libsumo, in process, faster); the same rows either way")

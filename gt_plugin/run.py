@@ -9,32 +9,21 @@ written are kept.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 from pathlib import Path
-from typing import IO, Sequence
+from typing import Sequence
 
-from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, fail,
-                           split_sumo_args)
+from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
+                           fail, split_sumo_args)
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
-from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
-from gt_plugin.measure.listener import StepListener
-from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS, TraceRow
+from gt_plugin.outputs import RunOutputs, print_summary
 from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 
 __all__ = ["main"]
-
-
-def _fmt(x: object) -> str:
-    if isinstance(x, bool):
-        return "1" if x else "0"
-    if isinstance(x, float):
-        return "nan" if math.isnan(x) else format(x, ".10g")
-    return str(x)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -48,11 +37,15 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--output", type=Path, help="append one row per game vehicle to this CSV")
     ap.add_argument("--trace", type=Path, help="write one row per vehicle per step to this CSV")
     ap.add_argument("--seed", type=int, help="SUMO's random seed")
-    ap.add_argument("--end", type=float, help="stop at this simulation time [s]")
+    ap.add_argument("--end", type=float, metavar="TIME_S",
+                    help="stop at this simulation time [s]: a time on SUMO's clock, not a "
+                         "duration (a configuration that begins at 25200 s runs 300 s with "
+                         "--end 25500); default: the configuration's end")
     ap.add_argument("--scale", type=float, default=10.0,
                     help="SUMO metres per controller metre (default 10: the QCar's 1/10 scale; "
                          "1 for real networks with --params full-scale)")
     add_params_and_policy(ap)
+    add_viewer(ap)
     return ap
 
 
@@ -81,7 +74,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(str(exc)) from None
     base = pset.base
 
-    from gt_plugin.sumo.world import SumoStartError, SumoWorld, sumo_binary_env
+    from gt_plugin.sumo.world import (GuiUnavailableError, SumoStartError, SumoWorld,
+                                      sumo_binary_env)
 
     sumo_binary_env()
     sumo_args = ["--collision.check-junctions", "true"]
@@ -90,82 +84,31 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
     if args.end is not None:
         sumo_args += ["--end", str(args.end)]
     try:
-        world = SumoWorld(cfg.path, sumo_args + extra)
+        world = SumoWorld(cfg.path, sumo_args + extra, traci=args.traci, gui=args.gui)
+    except GuiUnavailableError as exc:
+        raise UserError(str(exc)) from None
     except SumoStartError as exc:
         raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
-    trace_f: IO[str] | None = None
-    out_f: IO[str] | None = None
-    fleet: FleetRecorder | None = None
+    outputs: RunOutputs | None = None
     try:
         step = world.step_length_s()
         if abs(step - base.dt_s) > 1e-9:
             raise UserError(f"{cfg.path}: step length {step} s, but the controllers decide every "
                             f"dt_s = {base.dt_s} s; set <step-length value=\"{base.dt_s}\"/>")
-        listeners: list[StepListener] = []
-        if args.trace:
-            trace_f = open(args.trace, "w", newline="", encoding="utf-8")
-            trace_w = csv.writer(trace_f)
-            trace_w.writerow(TRACE_COLUMNS)
-
-            def on_row(r: TraceRow) -> None:
-                trace_w.writerow([_fmt(r.time_s), r.vehicle, _fmt(r.controlled),
-                                  _fmt(r.distance_m), _fmt(r.speed_mps), _fmt(r.accel_mps2),
-                                  _fmt(r.decision_us)])
-
-            listeners.append(TraceRecorder(on_row))
-        out_w = None
-        if args.output:
-            new = not args.output.exists() or args.output.stat().st_size == 0
-            out_f = open(args.output, "a", newline="", encoding="utf-8")
-            out_w = csv.writer(out_f)
-            if new:
-                out_w.writerow(SUMMARY_COLUMNS)
-
-        def on_done(s: VehicleSummary) -> None:
-            if out_w is not None and out_f is not None:
-                out_w.writerow([str(cfg.path)] + [_fmt(getattr(s, c)) for c in SUMMARY_COLUMNS[1:]])
-                out_f.flush()  # a failure later loses nothing already finished
-
-        fleet = FleetRecorder(on_done)
-        listeners.append(fleet)
+        outputs = RunOutputs(cfg.path, args.output, args.trace)
+        begin_t = world.time_s()
         try:
             end_t = run_loop(world, LoopOptions(scale=args.scale, params=pset, end_s=args.end,
-                                                policy=args.policy), listeners)
+                                                policy=args.policy), outputs.listeners)
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
     finally:
-        for f in (trace_f, out_f):
-            if f is not None:
-                f.close()
+        if outputs is not None:
+            outputs.close()
         world.close()
-    _print_summary(cfg.path, end_t, fleet.summaries)
+    print_summary("gt-sumo", cfg.path, begin_t, end_t, outputs.fleet.summaries,
+                  "distances and speeds in controller units: SUMO metres / --scale")
     return 0
-
-
-def _print_summary(config: Path, end_s: float, rows: list[VehicleSummary]) -> None:
-    print(f"gt-sumo: {config}: {end_s:.1f} s simulated, {len(rows)} game-controlled vehicle(s)")
-    if not rows:
-        print("  no vehicle carries gt.controller: nothing was game-controlled")
-        return
-    head = (f"  {'vehicle':14s} {'controller':11s} {'role':8s} {'min_dist_m':>10s} "
-            f"{'avg_mps':>8s} {'decisions':>9s} {'p95_us':>7s} {'collision':>9s} "
-            f"{'stuck_s':>7s}  crossed_first")
-    print(head)
-    shown = rows if len(rows) <= 40 else sorted(
-        rows, key=lambda s: (not s.collision, -s.max_standstill_s, s.vehicle))[:40]
-    for s in shown:
-        print(f"  {s.vehicle:14s} {s.controller:11s} {s.role:8s} {s.min_distance_m:10.3f} "
-              f"{s.avg_speed_mps:8.3f} {s.decisions:9d} {s.decision_p95_us:7.1f} "
-              f"{'YES' if s.collision else 'no':>9s} {s.max_standstill_s:7.1f}  "
-              f"{s.crossed_first}")
-    if len(rows) > len(shown):
-        print(f"  ... {len(rows) - len(shown)} more (collisions and the longest standing shown; "
-              "all in --output)")
-    n_coll = sum(s.collision for s in rows)
-    stuck = max((s.max_standstill_s for s in rows), default=0.0)
-    print(f"  {n_coll} game vehicle(s) in a collision; longest standstill in a game {stuck:.1f} s")
-    print("  (distances and speeds in controller units: SUMO metres / --scale; stuck_s: the "
-          "longest it stood still while in a game)")
 
 
 if __name__ == "__main__":

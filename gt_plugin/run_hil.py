@@ -18,11 +18,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, fail,
-                           split_sumo_args)
+from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
+                           fail, split_sumo_args)
 from gt_plugin.data import shipped_demo
 from gt_plugin.game import GameParams
 from gt_plugin.geometry import PathError
+from gt_plugin.outputs import RunOutputs, print_summary
 from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
@@ -34,22 +35,37 @@ __all__ = ["main"]
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m hil_bridge.run", description=__doc__.split("\n")[0],
-                                 epilog="Options after '--' go to SUMO unchanged.")
+    ap = argparse.ArgumentParser(
+        prog="python -m hil_bridge.run",
+        description="Run a SUMO configuration with its game vehicles as QCar 2s, each on its own "
+                    "100 Hz loop.",
+        epilog="Options after '--' go to SUMO unchanged.")
     ap.add_argument("config", nargs="?", type=Path,
                     help="the .sumocfg file (default: the shipped demonstration)")
     ap.add_argument("--seed", type=int, default=0, help="seeds plants, noise, phases (default 0)")
-    ap.add_argument("--end", type=float, help="simulation end [s] (default: the config's)")
+    ap.add_argument("--end", type=float, metavar="TIME_S",
+                    help="stop at this simulation time [s]: a time on SUMO's clock, not a "
+                         "duration (default: the configuration's end)")
     ap.add_argument("--realtime", action="store_true",
                     help="pace the 100 Hz loops by the wall clock, enforce deadlines, report jitter")
-    ap.add_argument("--noise", type=float, default=1.0,
-                    help="multiply every sensing error (0: exact sensing)")
-    ap.add_argument("--latency-ms", type=float, help="latency of the other vehicles' states")
-    ap.add_argument("--jitter-ms", type=float, default=0.0, help="std of each tick's timing jitter")
+    ap.add_argument("--noise", type=float, default=1.0, metavar="F",
+                    help="multiply every sensing error by F (0: exact sensing; default 1)")
+    ap.add_argument("--latency-ms", type=float, metavar="L",
+                    help=f"latency of the other vehicles' states [ms] (default "
+                         f"{HilParams().link.latency_s * 1000:g}, the shipped link's)")
+    ap.add_argument("--jitter-ms", type=float, default=0.0, metavar="J",
+                    help="standard deviation of each tick's timing jitter [ms] (default 0)")
     ap.add_argument("--pal", metavar="VEHICLE",
                     help="drive this vehicle with Quanser's real QCar (needs pal and --realtime)")
     ap.add_argument("--faults", type=Path, help="write every watchdog fault to this CSV")
+    ap.add_argument("--output", type=Path,
+                    help="append one row per game car to this CSV (the columns of "
+                         "gt_plugin.run --output)")
+    ap.add_argument("--trace", type=Path,
+                    help="write one row per game car per decision to this CSV (the columns of "
+                         "gt_plugin.run --trace)")
     add_params_and_policy(ap)
+    add_viewer(ap)
     return ap
 
 
@@ -98,11 +114,14 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
         raise UserError("--pal drives a real car: it needs --realtime")
     params = _params(args)
     check_output_path(args.faults, "--faults")
+    check_output_path(args.output, "--output")
+    check_output_path(args.trace, "--trace")
     base = _base(args.params)
     cfg = read_config(args.config if args.config is not None else shipped_demo())
     scan_route_files(cfg.route_files, base)
 
-    from gt_plugin.sumo.world import SumoStartError, SumoWorld, sumo_binary_env
+    from gt_plugin.sumo.world import (GuiUnavailableError, SumoStartError, SumoWorld,
+                                      sumo_binary_env)
 
     def make_car(vid: str, seed: int) -> QCar2:
         if vid == args.pal:
@@ -113,17 +132,25 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
     sumo_binary_env()
     sumo_args = ["--collision.check-junctions", "true", "--seed", str(args.seed)]
     try:
-        world = SumoWorld(cfg.path, sumo_args + extra)
+        world = SumoWorld(cfg.path, sumo_args + extra, traci=args.traci, gui=args.gui)
+    except GuiUnavailableError as exc:
+        raise UserError(str(exc)) from None
     except SumoStartError as exc:
         raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
+    outputs = RunOutputs(cfg.path, args.output, args.trace)
     try:
+        begin = world.time_s()
         end = args.end if args.end is not None else world.end_time_s()
         if not (end and end > 0):
             raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
         run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car,
-                      base=base, policy=args.policy)
+                      listeners=outputs.listeners, base=base, policy=args.policy)
+        end_t = world.time_s()
     finally:
+        outputs.close()
         world.close()
+    print_summary("hil", cfg.path, begin, end_t, outputs.fleet.summaries,
+                  "distances and speeds in QCar units: SUMO metres / 10")
     if args.faults:
         with open(args.faults, "w", newline="", encoding="utf-8") as f:
             w = csv.writer(f)

@@ -1,4 +1,4 @@
-"""The port to libsumo: start, observe, actuate, step, close. Nothing else imports libsumo.
+"""The port to SUMO: start, observe, actuate, step, close. Nothing else imports libsumo or traci.
 
 libsumo holds one simulation per process (use processes, never threads, to run several).
 SUMO prints the reason for a failed start only on stderr, so the session logs to a file and puts
@@ -7,14 +7,18 @@ the log's error lines into the exception it raises.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import os
+import sys
 import tempfile
+import warnings
 from pathlib import Path
-from typing import NamedTuple, Sequence
+from typing import Callable, Iterator, NamedTuple, Sequence
 
-__all__ = ["SumoStartError", "VehicleObservation", "SumoWorld", "sumo_binary_env", "SPEED_MODE",
-           "SIGNAL_STATES"]
+__all__ = ["SumoStartError", "GuiUnavailableError", "VehicleObservation", "SumoWorld",
+           "sumo_binary_env", "has_display", "SPEED_MODE", "SIGNAL_STATES"]
 
 # Speed mode 55 = 0b0110111: SUMO keeps its safe speed (car-following: no game vehicle runs into
 # the vehicle ahead on its lane), the vType's accel and decel, and braking for red lights; it does
@@ -61,36 +65,155 @@ def sumo_binary_env() -> None:
         os.environ["SUMO_HOME"] = sumo.SUMO_HOME
 
 
+def _option(args: Sequence[str], *names: str) -> str | None:
+    """The value given to option ``names`` in a SUMO command line, or None."""
+    for i, a in enumerate(args):
+        for n in names:
+            if a == n and i + 1 < len(args):
+                return args[i + 1]
+            if a.startswith(n + "="):
+                return a[len(n) + 1:]
+    return None
+
+
+def _read(path: Path) -> str:
+    try:
+        return path.read_text(errors="replace")
+    except OSError:
+        return ""
+
+
+def _split(text: str) -> tuple[list[str], list[str]]:
+    """SUMO's error messages in ``text`` (an ``Error`` line with its indented continuation lines,
+    each one line) and the other lines."""
+    errors: list[str] = []
+    rest: list[str] = []
+    in_error = False
+    for ln in text.splitlines(keepends=True):
+        if ln.strip().startswith("Error"):
+            errors.append(ln.strip())
+            in_error = True
+        elif in_error and ln[:1].isspace() and ln.strip():
+            errors[-1] += " " + ln.strip()
+        else:
+            in_error = False
+            if ln.strip() not in ("Quitting (on error).", ""):
+                rest.append(ln)
+    return errors, rest
+
+
+def _errors(text: str) -> str:
+    """SUMO's error messages in ``text``, joined into one line ('' if none)."""
+    return " | ".join(_split(text)[0])
+
+
+@contextlib.contextmanager
+def _stderr_captured() -> Iterator[Callable[[], str]]:
+    """Capture what SUMO writes to file descriptor 2 while starting; what it wrote is passed on
+    afterwards but for the error lines, which the caller turns into its one-line message."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    buf = tempfile.TemporaryFile()
+    text = ""
+    os.dup2(buf.fileno(), 2)
+    try:
+        yield lambda: text
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        buf.seek(0)
+        text = buf.read().decode(errors="replace")
+        buf.close()
+        rest = _split(text)[1]
+        if rest:
+            sys.stderr.write("".join(rest))
+            sys.stderr.flush()
+
+
+class GuiUnavailableError(SumoStartError):
+    """``sumo-gui`` cannot open a window here (no display)."""
+
+
+def has_display() -> bool:
+    """Whether a window can open (an X or Wayland display on Linux; assumed elsewhere)."""
+    if sys.platform.startswith("linux"):
+        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return True
+
+
+def _free_port() -> int:
+    """A TCP port free on this machine now (the TraCI server's)."""
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("localhost", 0))
+        return int(sock.getsockname()[1])
+
+
+def _binary(name: str) -> str:
+    """The path of SUMO's binary ``name`` (from SUMO_HOME, else the PATH)."""
+    home = os.environ.get("SUMO_HOME")
+    if home:
+        exe = Path(home) / "bin" / name
+        for cand in (exe, exe.with_suffix(".exe")):
+            if cand.exists():
+                return str(cand)
+    return name
+
+
 class SumoWorld:
-    """A running libsumo simulation (one per process)."""
+    """A running SUMO simulation (one per process): libsumo by default; through TraCI, SUMO's
+    socket protocol, with ``traci`` (the ``sumo`` binary) or ``gui`` (``sumo-gui``). The calls
+    are the same on both, so a run gives the same rows either way."""
 
-    def __init__(self, config: Path, extra_args: Sequence[str] = ()) -> None:
-        import libsumo  # imported here: the pure parts of the plugin never need it
+    def __init__(self, config: Path, extra_args: Sequence[str] = (), traci: bool = False,
+                 gui: bool = False) -> None:
+        if gui and not has_display():
+            raise GuiUnavailableError("--gui: no display to open sumo-gui on (DISPLAY is not "
+                                      "set); leave out --gui for the headless run")
+        if traci or gui:
+            import traci as api  # the socket client; sumo or sumo-gui runs as a child process
+        else:
+            import libsumo as api  # imported here: the pure parts of the plugin never need it
 
-        self._ls = libsumo
-        fd, log = tempfile.mkstemp(prefix="gt_sumo_", suffix=".log")
-        os.close(fd)
-        self._log = Path(log)
-        cmd = ["sumo", "-c", str(config), "--no-step-log", "true", "--duration-log.disable", "true",
-               "--error-log", str(self._log), *extra_args]
-        try:
-            libsumo.start(cmd)
-        except (libsumo.TraCIException, libsumo.FatalTraCIError) as exc:
-            reason = self._log_errors() or str(exc)
-            self._log.unlink(missing_ok=True)
+        self._ls = api
+        exe = _binary("sumo-gui") if gui else (_binary("sumo") if traci else "sumo")
+        user_log = _option(extra_args, "--error-log", "-l")
+        own_log = user_log is None
+        if own_log:
+            fd, log = tempfile.mkstemp(prefix="gt_sumo_", suffix=".log")
+            os.close(fd)
+            self._log: Path | None = Path(log)
+            logging = ["--error-log", log]
+        else:
+            self._log, logging = None, []  # the user's log is theirs: read, never deleted
+        cmd = [exe, "-c", str(config), "--no-step-log", "true", "--duration-log.disable", "true",
+               *logging, *extra_args]
+        if gui:
+            cmd += ["--start", "true", "--quit-on-end", "true"]  # runs at once, closes at the end
+        with _stderr_captured() as said:
+            try:
+                if api.__name__ == "traci":  # a port of our own: a failed start is not retried
+                    with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+                        warnings.simplefilter("ignore")  # its retry chatter while SUMO loads
+                        api.start(cmd, port=_free_port())
+                else:
+                    api.start(cmd)
+                failed: BaseException | None = None
+            except (api.TraCIException, api.FatalTraCIError) as exc:
+                failed = exc
+        if failed is not None:
+            # some reasons reach only stderr (bad options, end before begin), others the log
+            logs = [p for p in (self._log, Path(user_log) if user_log else None) if p]
+            reason = _errors(said()) or next(filter(None, (_errors(_read(p)) for p in logs)),
+                                             "") or str(failed)
+            if self._log is not None:
+                self._log.unlink(missing_ok=True)
             raise SumoStartError(reason) from None
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
         self._lane_cache: dict[str, tuple] = {}
         self._keeps: dict[str, bool] = {}
-
-    def _log_errors(self) -> str:
-        try:
-            lines = self._log.read_text(errors="replace").splitlines()
-        except OSError:
-            return ""
-        errs = [ln.strip() for ln in lines if ln.strip().startswith("Error")]
-        return " | ".join(errs or [ln.strip() for ln in lines if ln.strip()][-2:])
 
     # --- time -------------------------------------------------------------------------------
     def step(self) -> None:
@@ -112,7 +235,8 @@ class SumoWorld:
         try:
             self._ls.close()
         finally:
-            self._log.unlink(missing_ok=True)
+            if self._log is not None:
+                self._log.unlink(missing_ok=True)
 
     # --- vehicles -----------------------------------------------------------------------------
     def vehicle_ids(self) -> tuple[str, ...]:

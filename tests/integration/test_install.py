@@ -50,7 +50,7 @@ def test_the_installed_package_is_the_one_that_runs(installed, tmp_path):
 def test_run_with_no_configuration_runs_the_shipped_demo(installed, tmp_path):
     r = _run(installed, tmp_path, "-m", "gt_plugin.run", "--end", "5")
     assert r.returncode == 0, r.stderr
-    assert f"{installed}/sumo_net/net.sumocfg: 5.0 s simulated, 2 game-controlled" in r.stdout
+    assert f"{installed}/sumo_net/net.sumocfg: 5.0 s simulated (t = 0.0 to 5.0 s), 2 game" in r.stdout
     assert list(tmp_path.iterdir()) == []  # nothing written where it ran
 
 

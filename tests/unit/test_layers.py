@@ -30,6 +30,7 @@ LAYERS = {
     "gt_plugin.run_hil": 5,
     "gt_plugin.batch": 5,
     "gt_plugin.jobs": 5,
+    "gt_plugin.outputs": 5,
     "gt_plugin.paramsets": 2,
     "gt_plugin.traffic": 5,
     "analysis": 5,
