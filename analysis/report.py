@@ -1,4 +1,5 @@
-"""``python -m analysis.report results.csv [more.csv ...] --out report/ [--traces DIR ...]``.
+"""``python -m analysis.report results.csv [more.csv ...] --out report/ [--traces DIR ...]
+[--animate] [--figures IDS]``.
 
 Reads batch result files (and optionally the trace folders the batch wrote) and writes:
 
@@ -9,7 +10,11 @@ Reads batch result files (and optionally the trace folders the batch wrote) and 
   vehicles, from a representative trial (the first whose outcome is the case's most common one);
 - a stage comparison of the hardware cases: the outcome shares on each stage side by side.
 
-It reads files only (pandas, matplotlib); of the project it imports only the column lists.
+- with ``--animate``, one GIF per stage and case: the junction from above, both footprints, the
+  conflict point, each car's speed, the outcome in the title.
+
+It reads files only (pandas, matplotlib, Pillow for the GIFs); of the project it imports only the
+column lists and the QCar's footprint.
 """
 
 from __future__ import annotations
@@ -17,10 +22,12 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import Iterator, Sequence
 
+import numpy as np
 import pandas as pd
 
+from gt_plugin.geometry import QCAR2_BODY  # the cars' footprint, for the animations
 from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS  # column lists only
 from gt_plugin.stages import STAGE_NAMES  # names only: the registry imports no stage
 
@@ -175,31 +182,53 @@ def trace_folders(dirs: Sequence[Path]) -> dict[str, list[Path]]:
             names = [p.name for p in folder.glob("*.csv")]
             if not names:
                 continue
-            hardware = any("_hil_" in n or n.split("_")[0] in HARDWARE_ONLY_IDS for n in names)
+            hardware = any("_hil_" in n or "_hil-" in n or n.split("_")[0] in HARDWARE_ONLY_IDS
+                           for n in names)
             out["II" if hardware else "I"].append(folder)
     return out
 
 
-def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path) -> list[Path]:
-    """One PNG per (table, stage, case) with a trace found; returns the files written."""
+def _representatives(df: pd.DataFrame, trace_dirs: Sequence[Path],
+                     wanted: set[str] | None) -> Iterator[tuple[str, str, str, pd.Series, Path]]:
+    """(table, stage, case, row, trace file) of a representative trial of each (table, stage,
+    case) with a trace found: the first trial whose outcome is the case's most common one."""
+    folders = trace_folders(trace_dirs)
+    ok = df[df["error"] == ""]
+    for (table, stage, case), rows in ok.groupby(["table", "stage", "scenario"], sort=True):
+        if wanted is not None and case not in wanted:
+            continue
+        modal = rows["outcome"].value_counts().index[0]
+        rep = rows[rows["outcome"] == modal].sort_values("trial").iloc[0]
+        name = f"{case}_{_file_stage(stage)}_{int(rep['trial']):04d}.csv"
+        path = next((f / name for f in folders[table] if (f / name).exists()), None)
+        if path is not None:
+            yield table, stage, case, rep, path
+
+
+def _file_stage(stage: str) -> str:
+    """A stage label as file names carry it ("hil/safe" -> "hil-safe")."""
+    return stage.replace("/", "-")
+
+
+def _read_trace(path: Path) -> pd.DataFrame:
+    tr = pd.read_csv(path)
+    if tuple(tr.columns) != TRACE_COLUMNS:
+        raise NotAResultsFile(f"{path}: not a trace file (columns {', '.join(tr.columns)})")
+    return tr
+
+
+def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
+               wanted: set[str] | None = None) -> list[Path]:
+    """One PNG per (table, stage, case) with a trace found (of the ``wanted`` case ids only, if
+    given); returns the files written."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     written = []
-    folders = trace_folders(trace_dirs)
-    ok = df[df["error"] == ""]
-    for (table, stage, case), rows in ok.groupby(["table", "stage", "scenario"], sort=True):
-        modal = rows["outcome"].value_counts().index[0]
-        rep = rows[rows["outcome"] == modal].sort_values("trial").iloc[0]
-        name = f"{case}_{stage}_{int(rep['trial']):04d}.csv"
-        path = next((f / name for f in folders[table] if (f / name).exists()), None)
-        if path is None:
-            continue
-        tr = pd.read_csv(path)
-        if tuple(tr.columns) != TRACE_COLUMNS:
-            raise NotAResultsFile(f"{path}: not a trace file (columns {', '.join(tr.columns)})")
+    for table, stage, case, rep, path in _representatives(df, trace_dirs, wanted):
+        tr = _read_trace(path)
         fig, (ax_d, ax_v) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
         for vehicle, g in tr.groupby("vehicle"):
             ax_d.plot(g["time_s"], g["distance_m"], label=vehicle)
@@ -209,13 +238,87 @@ def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path) -> list[
         ax_v.set_ylabel("speed [m/s]")
         ax_v.set_xlabel("time [s]")
         ax_d.legend(loc="best")
-        ax_d.set_title(f"Table {table} case {case}, {stage}, trial {int(rep['trial'])}: {modal} "
-                       f"(paper: {rep['expected_outcome']})")
+        ax_d.set_title(f"Table {table} case {case}, {stage}, trial {int(rep['trial'])}: "
+                       f"{rep['outcome']} (paper: {rep['expected_outcome']})")
         fig.tight_layout()
-        png = out / f"table{table}_{stage}_{case}.png"
+        png = out / f"table{table}_{_file_stage(stage)}_{case}.png"
         fig.savefig(png, dpi=100)
         plt.close(fig)
         written.append(png)
+    return written
+
+
+MAX_FRAMES = 40  # a GIF of a 20 s case: a frame every 0.5 s, a few hundred kB at most
+
+
+def animate_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
+                  wanted: set[str] | None = None) -> list[Path]:
+    """One GIF per (table, stage, case) with a trace found: the junction from above, both
+    footprints moving toward the conflict point, each car's speed, the outcome in the title.
+
+    The paper's cars cross at right angles (the obstacle comes from below) and are QCar 2s;
+    distances in the traces are QCar metres on every stage. Returns the files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+    from matplotlib.patches import Rectangle
+
+    length, width = QCAR2_BODY.length_m, QCAR2_BODY.width_m
+    written = []
+    for table, stage, case, rep, path in _representatives(df, trace_dirs, wanted):
+        tr = _read_trace(path)
+        cars = {v: (g["time_s"].to_numpy(), g["distance_m"].to_numpy(), g["speed_mps"].to_numpy())
+                for v, g in (kv for kv in tr.sort_values("time_s").groupby("vehicle"))}
+        times = sorted(set(tr["time_s"]))
+        every = max(1, -(-len(times) // MAX_FRAMES))
+        frames = times[::every]
+        if times[-1] != frames[-1]:
+            frames.append(times[-1])
+        reach = max(float(tr["distance_m"].abs().max()), 1.0) + length
+        fig, ax = plt.subplots(figsize=(4.5, 4.5))
+        ax.set_xlim(-reach, 0.6 * reach)
+        ax.set_ylim(-reach, 0.6 * reach)
+        ax.set_aspect("equal")
+        ax.add_patch(Rectangle((-reach, -width), 1.6 * reach, 2 * width, color="0.9", zorder=0))
+        ax.add_patch(Rectangle((-width, -reach), 2 * width, 1.6 * reach, color="0.9", zorder=0))
+        ax.plot([0.0], [0.0], "kx", ms=8, zorder=3, label="conflict point")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        colours = {"ego": "tab:blue", "obstacle": "tab:orange"}
+        boxes = {}
+        for v in cars:
+            boxes[v] = Rectangle((0, 0), length if v == "ego" else width,
+                                 width if v == "ego" else length, color=colours.get(v, "grey"),
+                                 alpha=0.8, zorder=2, label=v)
+            ax.add_patch(boxes[v])
+        label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", family="monospace",
+                        fontsize=8)
+        ax.legend(loc="lower right", fontsize=8)
+        ax.set_title(f"Table {table} {case}, {stage}, trial {int(rep['trial'])}: "
+                     f"{rep['outcome']}\n(paper: {rep['expected_outcome']})", fontsize=9)
+
+        def draw(t: float) -> list:
+            lines = [f"t = {t:5.2f} s"]
+            for v, (ts, ds, vs) in cars.items():
+                k = max(int(np.searchsorted(ts, t + 1e-9, side="right")) - 1, 0)
+                d = float(ds[k]) if np.isfinite(ds[k]) else reach
+                if v == "ego":  # along x, toward +x
+                    boxes[v].set_xy((-d - length / 2, -width / 2))
+                else:  # along y, toward +y
+                    boxes[v].set_xy((-width / 2, -d - length / 2))
+                lines.append(f"{v:8s} {float(vs[k]):5.2f} m/s  {d:5.2f} m to go")
+            label.set_text("\n".join(lines))
+            return [*boxes.values(), label]
+
+        anim = animation.FuncAnimation(fig, draw, frames=frames, blit=False)
+        gif = out / f"table{table}_{_file_stage(stage)}_{case}.gif"
+        anim.save(gif, writer=animation.PillowWriter(fps=max(1, round(len(frames) / 10))),
+                  dpi=60)
+        plt.close(fig)
+        written.append(gif)
     return written
 
 
@@ -231,7 +334,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                     help="folder for tables.md and the figures (made if missing)")
     ap.add_argument("--traces", type=Path, nargs="*", default=[],
                     help="trace folders of the same batches (their --traces): one figure per "
-                         "stage and case, of the first trial")
+                         "stage and case, of the first trial with the case's commonest outcome")
+    ap.add_argument("--animate", action="store_true",
+                    help="with --traces: also one GIF per stage and case, the junction from "
+                         "above with both cars (Pillow's writer)")
+    ap.add_argument("--figures", metavar="IDS",
+                    help="comma-separated case ids to draw (default: every case with a trace)")
     args = ap.parse_args(argv)
     try:
         df = load_results(args.results)
@@ -244,14 +352,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                                         key=lambda kv: (kv[0][0], _stage_key(kv[0][1]))):
             parts.append(table_md(g, table, stage))
         parts.append(comparison_md(df))
-        pngs = plot_cases(df, args.traces, args.out) if args.traces else []
-        if pngs:
+        wanted = {c.strip() for c in args.figures.split(",")} if args.figures else None
+        pngs = plot_cases(df, args.traces, args.out, wanted) if args.traces else []
+        gifs = animate_cases(df, args.traces, args.out, wanted) \
+            if args.traces and args.animate else []
+        if pngs:  # only what this run wrote: every link in tables.md resolves
             parts += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in pngs] + [""]
+        if gifs:
+            parts += ["## Animations", ""] + [f"![{p.stem}]({p.name})" for p in gifs] + [""]
         (args.out / "tables.md").write_text("\n".join(parts), encoding="utf-8")
     except NotAResultsFile as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    print(f"wrote {args.out / 'tables.md'} and {len(pngs)} figure(s)")
+    print(f"wrote {args.out / 'tables.md'}, {len(pngs)} figure(s) and {len(gifs)} animation(s)")
     return 0
 
 

@@ -94,7 +94,8 @@ def run_trial(task: TrialTask) -> dict[str, str]:
     })
     if task.traces_dir:
         _write_trace(Path(task.traces_dir) / task.scenario_stem
-                     / trace_name(c.id, task.stage.name, task.trial), result, task.timing)
+                     / trace_name(c.id, task.stage.name, task.trial, _policy(task.stage)), result,
+                     task.timing)
     return row
 
 
@@ -117,9 +118,11 @@ def _policy(stage: Stage) -> str:
     return str(getattr(stage, "policy", "paper"))
 
 
-def trace_name(case_id: str, stage: str, trial: int) -> str:
-    """File name of a trial's trace, in ``--traces DIR/<scenario file stem>/``."""
-    return f"{case_id}_{stage}_{trial:04d}.csv"
+def trace_name(case_id: str, stage: str, trial: int, policy: str = "paper") -> str:
+    """File name of a trial's trace, in ``--traces DIR/<scenario file stem>/``; a policy other
+    than the paper's is part of the stage's name (``3A_hil-safe_0000.csv``)."""
+    label = stage if policy == "paper" else f"{stage}-{policy}"
+    return f"{case_id}_{label}_{trial:04d}.csv"
 
 
 def _write_trace(path: Path, result: PairResult, timing: bool) -> None:

@@ -39,3 +39,29 @@ def test_a_file_that_is_not_results_is_a_clear_error(tmp_path, capsys):
     assert report([str(f), "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert "trace.csv: not a results file" in err and "min_distance_m" in err
+
+
+def test_each_policy_is_a_stage_of_its_own_and_animations_show_the_cars(tmp_path):
+    traces = tmp_path / "traces"
+    runs = []
+    for policy in ("paper", "safe"):
+        out = tmp_path / f"{policy}.csv"
+        assert batch([str(ROOT / "scenarios" / "paper_hardware.toml"), "--stage", "ideal",
+                      "--only", "1A,3A", "--workers", "1", "--policy", policy, "--output",
+                      str(out), "--traces", str(traces)]) == 0
+        runs.append(str(out))
+    assert (traces / "paper_hardware" / "1A_ideal-safe_0000.csv").exists()
+    assert (traces / "paper_hardware" / "1A_ideal_0000.csv").exists()
+    out = tmp_path / "report"
+    assert report([*runs, "--out", str(out), "--traces", str(traces), "--animate",
+                   "--figures", "1A"]) == 0
+    md = (out / "tables.md").read_text()
+    assert "### Table II, ideal/safe stage" in md and "### Table II, ideal stage" in md
+    gifs = sorted(p.name for p in out.glob("*.gif"))
+    assert gifs == ["tableII_ideal-safe_1A.gif", "tableII_ideal_1A.gif"]  # --figures: 1A only
+    from PIL import Image
+
+    with Image.open(out / "tableII_ideal-safe_1A.gif") as im:
+        assert im.n_frames >= 10
+    for link in [ln.split("(")[1].rstrip(")") for ln in md.splitlines() if ln.startswith("![")]:
+        assert (out / link).exists()  # every figure tables.md shows is there
