@@ -359,7 +359,7 @@ class PaperPolicy:
             if cleared(view, e):
                 continue
             if (e.other_signal in RED_STATES and not e.other_inside) or \
-                    (e.ego_signal in RED_STATES and e.ego_distance_m > 0):
+                    (e.ego_signal in RED_STATES and not e.ego_inside):
                 continue  # the signal keeps them apart
             if self.ignores(view, e):
                 continue

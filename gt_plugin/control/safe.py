@@ -15,7 +15,7 @@ symmetric Nash arrival (case 1A), two followers (3B), four cars arriving togethe
    stood still for ``wait_s`` at once joins its *deadlock group*: the game's outcome has been
    mutual yielding that long.
 2. **Order.** The group is served in a fixed order: vehicles already inside the junction, or
-   standing with their footprint across the other's path, first (they must clear it, as in
+   standing in the other's way (the safety filter's test, below), first (they must clear it, as in
    SUMO), then game vehicles before vehicles the world drives (SUMO's
    own keep to SUMO's rules, not to ours: one that has waited this long with us is waiting for
    us), then right of way (SUMO's major link over a minor one, where the world tells it), then
@@ -23,8 +23,8 @@ symmetric Nash arrival (case 1A), two followers (3B), four cars arriving togethe
    every game member finds the same order, with nothing exchanged.
 3. **Going in turn.** A member that some higher member of its group has not yet cleared keeps
    yielding (its command is at most 0); the highest member still there goes: it plays on without
-   the members that still stand (its decision says ``note = "priority"``; one that moves after
-   all is a partner again) until it has cleared them. The next one goes as soon as every higher
+   the members that still stand (its decision says ``note = "priority"``; its filter guards them
+   as standing still; one that moves after all is a partner again) until it has cleared them. The next one goes as soon as every higher
    member has cleared its conflict point, without a new wait. A higher member that has not moved
    for another ``wait_s`` while the ego yielded to it is held up by something the ego cannot see
    (a vehicle in its way, a full exit): the ego stops waiting for it and goes as the highest.
@@ -71,7 +71,8 @@ from dataclasses import dataclass
 from gt_plugin.control.controllers import Controller
 from gt_plugin.control.policy import (RED_STATES, REST_SPEED_MPS, Decision, EgoView, Encounter,
                                       PaperPolicy, PolicyOptions, cleared)
-from gt_plugin.control.safety import SafetyOptions, filter_command
+from gt_plugin.control.safety import (SafetyOptions, filter_command, standing_in_the_way,
+                                      zone_cleared)
 
 __all__ = ["LivenessOptions", "SafePolicy", "COMFORT_DECEL_MPS2", "HEADWAY_S"]
 
@@ -179,15 +180,17 @@ class SafePolicy(PaperPolicy):
         b_max = min(view.max_decel_mps2, max(-acts[0], 0.0) * k)
         if a_max <= 0 or b_max <= 0:
             return d
+        # members standing by the deadlock rule are guarded as what they are: standing still
         guard = [e for e in view.encounters
-                 if e.known and e.other_id not in self._skipped and not cleared(view, e)
-                 and not self.ignores(view, e) and not self._defers_to_me(view, e, a_max, b_max)
-                 and not (e.other_signal in RED_STATES and not e.other_inside)
-                 and not (e.ego_signal in RED_STATES and e.ego_distance_m > 0)]
+                 if e.known and not zone_cleared(view, e)
+                 and (e.other_id in self._skipped or (
+                     not self.ignores(view, e) and not self._defers_to_me(view, e, a_max, b_max)
+                     and not (e.other_signal in RED_STATES and not e.other_inside)
+                     and not (e.ego_signal in RED_STATES and not e.ego_inside)))]
         if not guard:
             return d
         accel, changed = filter_command(view, d.accel_mps2, [a * k for a in acts], p.dt_s, guard,
-                                        a_max, b_max, self.safety)
+                                        a_max, b_max, self.safety, self._skipped)
         return d._replace(accel_mps2=accel, note="filter") if changed else d
 
     def ignores(self, view: EgoView, e: Encounter) -> bool:
@@ -258,11 +261,15 @@ class SafePolicy(PaperPolicy):
         for i, since in self._still_since.items():
             if i not in self._group and t - since >= wait:
                 e = by_id[i]
-                # "inside": in the junction, or with its footprint already across the other's
-                # path (it stopped in the way): it must clear first, as in SUMO
-                other_in = e.other_inside or e.other_distance_m < (e.other_length_m
-                                                                   + view.width_m) / 2
-                me_in = e.ego_inside or e.ego_distance_m < (view.length_m + e.other_width_m) / 2
+                # "inside": in the junction, or standing in the other's way (its footprint may
+                # be across the other's band): it must clear first, as in SUMO
+                # (the filter's own test, and its mirror for the ego)
+                mirror = Encounter(view.vehicle_id, e.other_distance_m, e.ego_distance_m, 0.0,
+                                   e.crossing_angle_rad, view.length_m, view.width_m,
+                                   other_inside=e.ego_inside)
+                other_in = e.other_inside or standing_in_the_way(view, e)
+                me_in = e.ego_inside or standing_in_the_way(
+                    view._replace(length_m=e.other_length_m, width_m=e.other_width_m), mirror)
                 self._group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
                 mine = (not me_in, False, not bool(e.ego_major), view.vehicle_id)
                 if self._me_key is None or mine < self._me_key:

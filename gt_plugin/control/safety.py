@@ -2,8 +2,10 @@
 
 Pure; world units (what :class:`~gt_plugin.control.policy.EgoView` holds). For every vehicle the
 ego plays with, the conflict *zone* is the stretch of the ego's path within ``clear_me`` of the
-conflict point (half the ego's length, half the other's width, plus ``clearance_m``) and the
-other's stretch within ``clear_other``. A command ``u`` (held for one step) is *safe* against the
+conflict point (where its footprint can overlap the band the other's sweeps, at the crossing's own
+angle: half its length and half the other's width at a right angle, longer for an oblique crossing
+or a merge, see :func:`footprint_half_m`; plus ``clearance_m``) and the other's stretch within
+``clear_other``. A command ``u`` (held for one step) is *safe* against the
 other if either
 
 (a) **the ego can still stop before its zone** after that step, braking at its full deceleration
@@ -42,9 +44,10 @@ import math
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-from gt_plugin.control.policy import EgoView, Encounter, Uncertainty, cleared
+from gt_plugin.control.policy import EgoView, Encounter, Uncertainty
 
-__all__ = ["SafetyOptions", "filter_command", "zone_clear_times"]
+__all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared",
+           "footprint_half_m", "standing_in_the_way", "MIN_SIN", "STATIC_CLEARANCE_M"]
 
 
 @dataclass(frozen=True)
@@ -86,12 +89,61 @@ def _time_to(dist: float, v: float, a: float, v_cap: float = math.inf) -> float:
     return (v - math.sqrt(max(v * v - 2 * -a * dist, 0.0))) / -a
 
 
+MIN_SIN = math.sin(math.radians(3.0))  # paths meeting at under 3 degrees: treated as at 3
+STATIC_CLEARANCE_M = 1.5  # around a vehicle that stands in a junction (see zone_clear_times)
+
+
+def footprint_half_m(length_m: float, width_m: float, other_width_m: float,
+                     angle_rad: float) -> float:
+    """How far along its path a vehicle's centre can be from the conflict point while its
+    footprint still overlaps the band the other's footprint sweeps along its path [m].
+
+    ``length / 2 + (other_width / 2 + width / 2 * |cos a|) / sin a``: half the sum of the
+    footprints at a right angle, longer as the paths meet more obliquely (``sin a`` floored at
+    ``MIN_SIN``)."""
+    sin = max(abs(math.sin(angle_rad)), MIN_SIN)
+    return length_m / 2 + (other_width_m / 2 + width_m / 2 * abs(math.cos(angle_rad))) / sin
+
+
+def zone_cleared(view: EgoView, e: Encounter) -> bool:
+    """Whether either footprint has left the other's band (at the crossing's own angle)."""
+    a = e.crossing_angle_rad
+    return (e.ego_distance_m < -footprint_half_m(view.length_m, view.width_m, e.other_width_m, a)
+            or e.other_distance_m < -footprint_half_m(e.other_length_m, e.other_width_m,
+                                                      view.width_m, a))
+
+
+def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
+    """Whether the other, standing where it is reported (nearest within its position bound),
+    may have its footprint across the band the ego's sweeps: then the ego cannot pass it.
+
+    Inside a junction the straight-line bands are too narrow for the curved lanes of a turn: a
+    further ``STATIC_CLEARANCE_M`` times ``|cos a|`` there (none where the paths cross at a right
+    angle, on straight lanes; measured: a car standing 0.1 m outside the straight-line band of a
+    137-degree turn was still hit)."""
+    d_o = e.other_distance_m - view.uncertainty.other_position_m
+    reach = footprint_half_m(e.other_length_m, e.other_width_m, view.width_m,
+                             e.crossing_angle_rad)
+    bend = STATIC_CLEARANCE_M * abs(math.cos(e.crossing_angle_rad)) if e.other_inside else 0.0
+    return d_o <= reach + bend
+
+
 def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: SafetyOptions,
-                     unc: Uncertainty) -> tuple[float, float, float, float]:
+                     unc: Uncertainty, static: bool = False) -> tuple[float, float, float, float]:
     """(ego's distance to its zone entry, to its zone exit, the other's earliest entry time, the
-    other's distance to its zone exit) for one encounter, uncertainty included (world units)."""
-    clear_me = (view.length_m + e.other_width_m) / 2 + options.clearance_m + unc.own_position_m
-    clear_o = (e.other_length_m + view.width_m) / 2 + options.clearance_m + unc.other_position_m
+    other's distance to its zone exit) for one encounter, uncertainty included (world units).
+
+    ``static``: the other stands and stays (it yields by the deadlock rule): it never enters, or
+    it stands in the way already (:func:`standing_in_the_way`)."""
+    a = e.crossing_angle_rad
+    clear_me = footprint_half_m(view.length_m, view.width_m, e.other_width_m, a) \
+        + options.clearance_m + unc.own_position_m
+    clear_o = footprint_half_m(e.other_length_m, e.other_width_m, view.width_m, a) \
+        + options.clearance_m + unc.other_position_m
+    if static:
+        t_in = 0.0 if standing_in_the_way(view, e) else math.inf
+        d_o = e.other_distance_m - unc.other_position_m
+        return e.ego_distance_m - clear_me, e.ego_distance_m + clear_me, t_in, d_o + clear_o
     a_o = a_other
     v_o = e.other_speed_mps + unc.other_speed_mps
     # where the other may be now: its report, moved on by the latency at its fastest
@@ -134,7 +186,8 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
 
 def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float], dt: float,
                    encounters: Sequence[Encounter], a_max: float, b_max: float,
-                   options: SafetyOptions = SafetyOptions()) -> tuple[float, bool]:
+                   options: SafetyOptions = SafetyOptions(),
+                   static: frozenset[str] = frozenset()) -> tuple[float, bool]:
     """The command to apply instead of ``accel_mps2`` (world units), and whether it changed.
 
     Parameters
@@ -151,10 +204,14 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         The vehicles to keep clear of (the ego's partners).
     a_max, b_max
         The bound on every vehicle's acceleration, and the ego's full deceleration [m/s^2, > 0].
+    options
+        Clearance, headway, start delay.
+    static
+        Vehicles that stand and stay (see :func:`zone_clear_times`).
     """
     unc = view.uncertainty
-    zones = [zone_clear_times(view, e, a_max, options, unc) for e in encounters
-             if e.known and not cleared(view, e)]
+    zones = [zone_clear_times(view, e, a_max, options, unc, e.other_id in static)
+             for e in encounters if e.known and not zone_cleared(view, e)]
     zones = [z for z in zones if z[3] > 0]  # the other has left its zone: nothing to keep
     if not zones:
         return accel_mps2, False
@@ -177,7 +234,8 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     # cars both braking is the outcome that ends slowest and soonest
     v = max(view.speed_mps + unc.own_speed_mps, 0.0)
     stop = _stop_m(view, v, 0.0, b) if v > 0 else 0.0
-    if all(to_entry + options.clearance_m + unc.own_position_m - stop > 0
-           for to_entry, _, _, _ in zones):
+    blocked = any(e.other_id in static for e in encounters)  # going through one is no way out
+    if blocked or all(to_entry + options.clearance_m + unc.own_position_m - stop > 0
+                      for to_entry, _, _, _ in zones):
         return lo, True
     return best, True

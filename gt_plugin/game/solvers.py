@@ -96,7 +96,12 @@ def warm_up(params: GameParams) -> None:
     Call it once before a timed loop. The compiled code is cached on disk by numba; after the
     first run this costs well under a second (see docs/performance.md).
     """
+    from gt_plugin.game.nplayer import PairConflict, solve_nash_n, solve_stackelberg_n
+
     s = VehicleState(1.0, 0.0)
     nash_action(s, s, params)
     stackelberg_action(s, s, params, True)
     free_action(s, params)
+    three = (PairConflict(0, 1, 1.0, 1.0, 1.5708), PairConflict(0, 2, 1.0, 1.2, 1.5708))
+    solve_nash_n((0.0, 0.0, 0.0), three, params)  # the many-player kernels, for real traffic
+    solve_stackelberg_n((0.0, 0.0, 0.0), three, params, True)
