@@ -185,7 +185,8 @@ def _parser() -> argparse.ArgumentParser:
                          "(paper_simulation: Table I; paper_hardware: Table II)")
     ap.add_argument("--stage", choices=STAGE_NAMES, required=True,
                     help="ideal: the controller's kinematic model; sumo: the shipped SUMO "
-                         "intersection; hil: SUMO with the game cars as simulated QCar 2s")
+                         "intersection; hil: SUMO with the game cars as simulated QCar 2s; "
+                         "qlabs: virtual QCar 2s in Quanser Interactive Labs")
     ap.add_argument("--trials", type=int, default=1, help="trials per case (the paper: 100)")
     ap.add_argument("--only", help="comma-separated case ids to run (default: every case)")
     ap.add_argument("--seed", type=int, default=0,
@@ -208,6 +209,10 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--latency-ms", type=float, metavar="L",
                     help="hil stage: latency of the other car's states [ms] (default: the "
                          "shipped link's)")
+    ap.add_argument("--qlabs-host", default="localhost", metavar="HOST",
+                    help="qlabs stage: where Quanser Interactive Labs runs (default localhost; "
+                         "the stage needs Quanser's qvl and pal, and runs one trial at a time, "
+                         "in real time)")
     return ap
 
 
@@ -232,6 +237,16 @@ def _stage(args: argparse.Namespace) -> Stage:
             if v is not None:
                 raise UsageError(f"{flag}: the {args.stage} stage has no sensing model; it "
                                  "applies to --stage hil only")
+    if args.stage == "qlabs":
+        from hil_bridge.qlabs import QLabsUnavailableError, require_quanser
+
+        try:
+            require_quanser()
+        except QLabsUnavailableError as exc:
+            raise UsageError(str(exc)) from None
+        options["host"] = args.qlabs_host
+    elif args.qlabs_host != "localhost":
+        raise UsageError("--qlabs-host: only for --stage qlabs")
     return make_stage(args.stage, **options)
 
 
@@ -299,7 +314,9 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
     if args.scheduler:
         source = lambda: run_dask(run_trial, tasks, args.scheduler, error_row)  # noqa: E731
     else:
-        source = lambda: run_local(run_trial, tasks, args.workers, error_row)  # noqa: E731
+        # one QLabs world: its trials run one at a time
+        workers = 1 if args.stage == "qlabs" else args.workers
+        source = lambda: run_local(run_trial, tasks, workers, error_row)  # noqa: E731
     progress = Progress(len(tasks), f"trials of {len(cases)} cases", progress_stream)
     failed = failed_before  # error rows kept from before a resume still make the batch fail
     try:

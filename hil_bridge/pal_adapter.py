@@ -8,16 +8,22 @@ pal's ``np.clip`` would pass on to the motor as NaN.
 pal's ``read()`` leaves numpy buffers (1-element arrays, views into its read buffers) in its
 attributes; the adapter mirrors them as plain floats, an int and copied arrays.
 
-Caveat not handled here: ``import pal.products.qcar`` itself runs Quanser's configuration check,
-which on a virtual car may prompt on stdin when ``qcar_config.json`` is missing. A headless run
-must make sure that file exists before constructing :class:`PalQCar2`.
+``import pal.products.qcar`` itself runs Quanser's configuration check, which on a machine that is
+not the car asks on stdin whether the virtual car is a QCar 1 or 2 (at every import in Quanser's
+current code; only when ``qcar_config.json`` is missing in older copies). With
+``virtual_qcar2=True`` the adapter writes that file first (with pal's own check) and answers "2".
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+import importlib.util
+import io
+import os
+import sys
 from types import ModuleType
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 import numpy.typing as npt
@@ -35,16 +41,61 @@ class QCarUnavailableError(RuntimeError):
     """Quanser's ``pal`` cannot be imported, or it found no QCar."""
 
 
-def _import_pal_qcar() -> ModuleType:
+@contextlib.contextmanager
+def _stdin_answering(text: str) -> Iterator[None]:
+    """``input()`` reads ``text`` instead of waiting on the terminal; its prompts are kept off
+    stdout (anything else printed meanwhile is passed on)."""
+    saved = sys.stdin
+    sys.stdin = io.StringIO(text)
+    out = io.StringIO()
     try:
+        with contextlib.redirect_stdout(out):
+            yield
+    finally:
+        sys.stdin = saved
+        rest = out.getvalue().replace(_PROMPT, "")
+        if rest.strip():
+            sys.stdout.write(rest)
+
+
+def _virtual_qcar2_config() -> None:
+    """Write pal's ``qcar_config.json`` for a virtual QCar 2 if it is missing, with pal's own
+    ``QCar_check`` (answered "2", the virtual QCar 2), so that importing ``pal.products.qcar``
+    finds it. The file lives beside pal's ``qcar.py``."""
+    spec = importlib.util.find_spec("pal.products")
+    folder = next(iter(spec.submodule_search_locations or ()), None) if spec else None
+    if folder is None or os.path.exists(os.path.join(folder, "qcar_config.json")):
+        return
+    with _stdin_answering(_VIRTUAL_QCAR2):
+        importlib.import_module("pal.products.qcar_config").QCar_check(False)
+
+
+_VIRTUAL_QCAR2 = "2\n" * 4  # the answer to pal's question:
+_PROMPT = "Would you like to use virtual QCar1 or QCar2? (enter 1 or 2)"
+
+
+def _import_pal_qcar(virtual_qcar2: bool = False) -> ModuleType:
+    try:
+        if virtual_qcar2:
+            _virtual_qcar2_config()
+            # Quanser's current pal asks at every import on a machine that is not a car, file or
+            # not: the answer is given on stdin, so a headless run never waits on it
+            with _stdin_answering(_VIRTUAL_QCAR2):
+                return importlib.import_module(_PAL_QCAR_MODULE)
         return importlib.import_module(_PAL_QCAR_MODULE)
     except ImportError as err:
         raise QCarUnavailableError(
             f"Quanser's pal package is not installed: {err}. It comes with Quanser's installers "
-            "(it is not on PyPI); without it, use hil_bridge.SimulatedQCar2.") from err
+            "(it is not on PyPI; https://github.com/quanser/Quanser_Academic_Resources, "
+            "0_libraries/python); without it, use hil_bridge.SimulatedQCar2.") from err
+    except OSError as err:
+        # pal's module body calls os.getlogin(), which needs a login terminal
+        raise QCarUnavailableError(
+            f"Quanser's pal failed to import ({err}): its qcar module calls os.getlogin(), which "
+            "needs a login terminal; run from one") from err
     except Exception as err:
-        # pal's module body does hardware and config checks (os.getlogin() raises OSError
-        # without a login terminal; HILError on a bad config): the car is unavailable, not a bug.
+        # pal's module body does hardware and config checks (HILError on a bad config): the car
+        # is unavailable, not a bug.
         raise QCarUnavailableError(
             f"Quanser's pal package is installed but failed to import: {err!r}") from err
 
@@ -73,6 +124,9 @@ class PalQCar2(ZeroOnExit):
         pal's ``steeringBias``: offset added to the steering command [rad].
     hil_port
         pal's ``hilPort``: TCP port of the virtual car's HIL card.
+    virtual_qcar2
+        A virtual QCar 2 (in QLabs): pal's ``qcar_config.json`` is written first if missing, and
+        pal's question on stdin (QCar 1 or 2) is answered "2", so a headless run never waits.
 
     Raises
     ------
@@ -82,10 +136,10 @@ class PalQCar2(ZeroOnExit):
 
     def __init__(self, *, read_mode: int = 0, frequency_hz: float = DEFAULT_FREQUENCY_HZ,
                  pwm_limit: float = DEFAULT_PWM_LIMIT, steering_bias_rad: float = 0.0,
-                 hil_port: int = DEFAULT_HIL_PORT) -> None:
+                 hil_port: int = DEFAULT_HIL_PORT, virtual_qcar2: bool = False) -> None:
         if read_mode not in (0, 1):
             raise ValueError(f"read_mode must be 0 or 1, got {read_mode!r}")
-        qcar_module = _import_pal_qcar()
+        qcar_module = _import_pal_qcar(virtual_qcar2)
         self._car: Any = qcar_module.QCar(
             readMode=read_mode, frequency=frequency_hz, pwmLimit=pwm_limit,
             steeringBias=steering_bias_rad, hilPort=hil_port)

@@ -27,6 +27,7 @@ STAGES: Mapping[str, str] = MappingProxyType({
     "ideal": "gt_plugin.stages.ideal:IdealStage",
     "sumo": "gt_plugin.stages.sumo:SumoStage",
     "hil": "gt_plugin.stages.hil:HilStage",
+    "qlabs": "gt_plugin.stages.qlabs:QLabsStage",
 })
 STAGE_NAMES: tuple[str, ...] = tuple(STAGES)
 

@@ -28,6 +28,7 @@ LAYERS = {
     "gt_plugin.cli": 5,
     "gt_plugin.run": 5,
     "gt_plugin.run_hil": 5,
+    "gt_plugin.run_qlabs": 5,
     "gt_plugin.batch": 5,
     "gt_plugin.jobs": 5,
     "gt_plugin.outputs": 5,

@@ -1,0 +1,227 @@
+"""The qlabs stage: a case on two virtual QCar 2s in Quanser Interactive Labs (the paper's stage 2).
+
+The scene is built through Quanser's ``qvl`` (:class:`hil_bridge.qlabs.QLabsScene`): the ego
+spawned on the x axis heading +x, the obstacle on the line at the case's crossing angle, each at its
+case distance from the conflict point (the world origin, or ``origin_m``). A game car is driven by
+the hil stage's 100 Hz loop (:class:`hil_bridge.QCarDriver`: odometry, PI speed loop, watchdog)
+through :class:`hil_bridge.PalQCar2` against QLabs' virtual QCar 2, one real-time model and one
+HIL port per car; it decides through the one control policy from its own odometry and the other
+car's state over the same delayed, noisy link as on the hil stage. A scripted obstacle (constant
+speed, fast-then-brake) has no model: its profile is integrated here and sent to QLabs as its speed.
+The truth (both poses) is what QLabs reports every tick; the metrics are the other stages'.
+
+QLabs runs in real time, so does this loop (a trial lasts its case's duration), one trial at a
+time. Without ``qvl`` or ``pal`` (neither is on PyPI) the stage fails with one line naming what is
+missing and where it comes from. Tested against stand-in ``qvl`` and ``pal`` modules that record
+every call (``tests/integration/test_qlabs_stage.py``); no QLabs was run.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Callable, ClassVar
+
+import numpy as np
+
+from gt_plugin.control import (Controller, EgoView, Encounter, Uncertainty, VehiclePolicy,
+                               make_policy)
+from gt_plugin.game import VehicleState, warm_up
+from gt_plugin.geometry import QCAR2_BODY
+from gt_plugin.measure.metrics import summarise_latency
+from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
+from gt_plugin.scenario import CaseSpec, build_controller
+from hil_bridge import DelayedLink, HilParams, PalQCar2, QCarDriver
+from hil_bridge.driver import BrakingResponse, braking_response
+from hil_bridge.protocol import QCar2, stop_and_terminate
+from hil_bridge.qlabs import QLabsScene
+
+__all__ = ["QLabsStage", "run_case_on_qlabs"]
+
+WORLD_SCALE = 10.0  # the policy's world units, as on every stage: full-scale metres
+
+
+@dataclass
+class _Car:
+    """One vehicle of the pair in QLabs."""
+
+    name: str
+    actor: int
+    d0_m: float  # its distance to the conflict point at the start [QCar m]
+    direction: tuple[float, float]  # its unit heading
+    controller: Controller
+    policy: VehiclePolicy | None  # game cars only
+    driver: QCarDriver | None  # game cars only
+    link: DelayedLink
+    v_mps: float = 0.0  # a scripted car's speed [QCar m/s]
+    progress_m: float = 0.0  # a scripted car's distance covered [QCar m]
+    latency_us: list[tuple[float, float]] = field(default_factory=list)
+    last_pose: tuple[float, float, float] | None = None
+
+
+def _make_pal_car(hil_port: int, params: HilParams) -> QCar2:
+    return PalQCar2(hil_port=hil_port, pwm_limit=params.pi.limit, virtual_qcar2=True)
+
+
+def run_case_on_qlabs(case: CaseSpec, seed: int, params: HilParams, policy: str,
+                      scene: QLabsScene, latency_skip_s: float = 0.0,
+                      clock: Callable[[], float] = time.perf_counter,
+                      sleep: Callable[[float], None] = time.sleep,
+                      make_car: Callable[[int, HilParams], QCar2] = _make_pal_car,
+                      clock_ns: Callable[[], int] = time.perf_counter_ns) -> PairResult:
+    """Run one trial of ``case`` in QLabs, in real time by ``clock`` and ``sleep``.
+
+    Raises
+    ------
+    hil_bridge.qlabs.QLabsUnavailableError, hil_bridge.QCarUnavailableError
+        Without qvl or pal, with QLabs not listening, or a car that cannot be spawned or opened.
+    """
+    p = case.params
+    warm_up(p)
+    angle = p.crossing_angle_rad
+    rng = np.random.default_rng(seed)
+    specs = (case.ego, case.obstacle)
+    dirs = ((1.0, 0.0), (math.cos(angle), math.sin(angle)))
+    cars: list[_Car] = []
+    scene.open()
+    try:
+        for k, (spec, d) in enumerate(zip(specs, dirs)):
+            ctrl = build_controller(spec, p)
+            scene.spawn(k, -spec.distance_m * d[0], -spec.distance_m * d[1],
+                        math.atan2(d[1], d[0]))
+            link = DelayedLink(params.link, np.random.default_rng(rng.integers(2 ** 63)))
+            car = _Car(PAIR_NAMES[k], k, spec.distance_m, d, ctrl, None, None, link,
+                       v_mps=spec.speed_mps)
+            if ctrl.is_game:
+                ports = scene.start_model(k, k)
+                car.driver = QCarDriver(car.name, make_car(ports.hil, params), params)
+                car.driver.start()
+                car.policy = make_policy(policy, ctrl)
+            cars.append(car)
+        scene.watch(0)
+        return _loop(case, cars, params, scene, latency_skip_s, clock, sleep, clock_ns)
+    finally:
+        try:
+            for car in cars:
+                if car.driver is not None:
+                    stop_and_terminate(car.driver.qcar)
+                elif car.v_mps > 0:
+                    scene.drive(car.actor, 0.0)
+        finally:
+            scene.close()
+
+
+def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene,
+          latency_skip_s: float, clock: Callable[[], float], sleep: Callable[[float], None],
+          clock_ns: Callable[[], int]) -> PairResult:
+    p = case.params
+    period = params.period_s
+    ticks = int(round(case.duration_s / period))
+    rec = PairRecorder(QCAR2_BODY, QCAR2_BODY)
+    acts = p.actions_mps2
+    braking = braking_response(params, max(acts), min(acts), p.dt_s) \
+        if any(c.policy is not None and c.policy.name != "paper" for c in cars) else None
+    start = clock()
+    for k in range(ticks + 1):
+        t = round(k * period, 9)
+        wait = start + t - clock()
+        if wait > 0:
+            sleep(wait)
+        poses = [scene.pose(c.actor) for c in cars]
+        rec.poses(t, poses[0], poses[1])
+        for c, pose in zip(cars, poses):
+            d_true = -(pose[0] * c.direction[0] + pose[1] * c.direction[1])
+            v_true = 0.0 if c.last_pose is None or k == 0 else math.hypot(
+                pose[0] - c.last_pose[0], pose[1] - c.last_pose[1]) / period
+            c.last_pose = pose
+            rec.vehicle(t, c.name, c.controller.is_game, d_true, v_true)
+        if k == ticks:
+            break
+        for c in cars:  # every car reports first, then decides on what it has received
+            if c.driver is None:
+                c.link.send(t, c.progress_m, c.v_mps)
+        for i, c in enumerate(cars):
+            other = cars[1 - i]
+            if c.driver is None:
+                _script(c, p.dt_s, period, scene)
+                continue
+            fault, pos, v = c.driver.sense()
+            if fault:
+                c.driver.stop(t, "sensor_invalid", fault)
+                continue
+            c.link.send(t, pos, v)
+            t0 = clock_ns()
+            view = _view(c, other, pos, v, t, params, braking, case)
+            accel = c.policy.decide(view).accel_mps2 / WORLD_SCALE if view is not None else 0.0
+            c.latency_us.append((t, (clock_ns() - t0) / 1000.0))
+            c.driver.drive(accel, p.dt_s)
+    result = rec.result(latency_skip_s)
+    lat = [summarise_latency([us for t, us in c.latency_us if t >= latency_skip_s - 1e-9])
+           for c in cars]
+    return PairResult(result.trace, replace(result.metrics, ego_latency=lat[0],
+                                            obstacle_latency=lat[1]))
+
+
+def _script(c: _Car, model_dt_s: float, period_s: float, scene: QLabsScene) -> None:
+    """A scripted obstacle: its profile's acceleration, integrated over one tick, as its speed."""
+    d = c.d0_m - c.progress_m
+    a = float(c.controller.decide(VehicleState(d, c.v_mps), ()))
+    c.v_mps = max(c.v_mps + a * period_s, 0.0)
+    c.progress_m += c.v_mps * period_s
+    scene.drive(c.actor, c.v_mps)
+
+
+def _view(c: _Car, other: _Car, pos_m: float, v_mps: float, t: float, params: HilParams,
+          braking: BrakingResponse | None, case: CaseSpec) -> EgoView | None:
+    """What car ``c`` knows, in world units (None: no word from the other yet).
+
+    Its uncertainty and braking are the hil stage's models (``HilParams.bounds``,
+    ``braking_response``): QLabs does not publish its virtual sensors' errors, so the bounds of
+    the simulated QCar 2 stand in for them, an assumption a QLabs run would have to check."""
+    k = WORLD_SCALE
+    msg = other.link.receive(t)
+    if msg is None:
+        return None
+    acts = case.params.actions_mps2
+    b = params.bounds(pos_m, v_mps, msg.position_m, msg.speed_mps, max(abs(a) for a in acts))
+    unc = Uncertainty(b.own_position_m * k, b.own_speed_mps * k, b.other_position_m * k,
+                      b.other_speed_mps * k, t - msg.sent_s)
+    role = getattr(other.controller, "role", "") if other.controller.is_game else ""
+    e = Encounter(other.name, (c.d0_m - pos_m) * k, (other.d0_m - msg.position_m) * k,
+                  msg.speed_mps * k, case.params.crossing_angle_rad, QCAR2_BODY.length_m * k,
+                  QCAR2_BODY.width_m * k, other_is_game=other.controller.is_game,
+                  other_role=role, other_policy=other.policy.name if other.policy else "")
+    delay, decel = (braking.delay_s, braking.decel_mps2 * k) if braking is not None \
+        else (0.0, math.inf)
+    return EgoView(c.name, v_mps * k, QCAR2_BODY.length_m * k, QCAR2_BODY.width_m * k, k,
+                   encounters=(e,), time_s=t, uncertainty=unc, brake_delay_s=delay,
+                   brake_decel_mps2=decel)
+
+
+@dataclass(frozen=True)
+class QLabsStage:
+    """The qlabs stage of the batch (real time, one trial at a time).
+
+    Attributes
+    ----------
+    params
+        The car-side loop: rate, PI, link, watchdog (the sensors are QLabs' own).
+    policy
+        The control policy of the game cars.
+    host
+        Where QLabs runs.
+    origin_m
+        Where the conflict point lies in the QLabs world [QCar metres].
+    """
+
+    params: HilParams = field(default_factory=HilParams)
+    policy: str = "paper"
+    host: str = "localhost"
+    origin_m: tuple[float, float] = (0.0, 0.0)
+    name: ClassVar[str] = "qlabs"
+
+    def run_case(self, case: CaseSpec, seed: int, latency_skip_s: float = 0.0) -> PairResult:
+        """One trial of ``case`` in QLabs."""
+        return run_case_on_qlabs(case, seed, self.params, self.policy,
+                                 QLabsScene(self.host, origin_m=self.origin_m), latency_skip_s)
