@@ -164,3 +164,32 @@ def test_any_pair_of_safe_cars_crosses_without_collision_or_deadlock(kinds, d, v
     m = simulate_pair(_CTRL[kinds[0]](), _CTRL[kinds[1]](), VehicleState(d[0], v[0]),
                       VehicleState(d[1], v[1]), 25.0, policy="safe").metrics
     assert not m.collision and m.outcome in ("ego_first", "obstacle_first")
+
+
+def test_zones_are_the_footprints_at_a_right_angle_and_longer_when_oblique():
+    from gt_plugin.control.safety import footprint_half_m
+
+    assert math.isclose(footprint_half_m(4.0, 2.0, 2.0, math.pi / 2), 3.0)  # L/2 + W/2
+    halves = [footprint_half_m(4.0, 2.0, 2.0, math.radians(a)) for a in (90, 60, 30, 10, 3, 1)]
+    assert halves == sorted(halves) and math.isclose(halves[-1], halves[-2], rel_tol=1e-3)
+    # (a merge: floored at 3 degrees)
+    assert math.isclose(footprint_half_m(4.0, 2.0, 2.0, math.radians(150)),
+                        footprint_half_m(4.0, 2.0, 2.0, math.radians(30)))
+
+
+def test_a_car_standing_in_the_way_is_never_driven_into():
+    """The ego goes by the deadlock rule past a car standing short of its path, never into one
+    standing across it."""
+    from gt_plugin.control.safety import SafetyOptions, filter_command, standing_in_the_way
+
+    clear, across = _enc("b", 10.0, 3.5), _enc("b", 10.0, 2.5)
+    v = _view("a", 0.0, 3.0)
+    assert not standing_in_the_way(v, clear) and standing_in_the_way(v, across)
+    cands = [-10.0, 0.0, 2.5, 10.0]
+    go, _ = filter_command(v, 2.5, cands, 0.1, [clear], 10.0, 10.0, SafetyOptions(),
+                           frozenset({"b"}))
+    assert go == 2.5
+    near = _view("a", 0.0, 3.0)._replace(speed_mps=6.0)
+    stop, changed = filter_command(near, 2.5, cands, 0.1, [across._replace(ego_distance_m=6.0)],
+                                   10.0, 10.0, SafetyOptions(), frozenset({"b"}))
+    assert changed and stop <= 0  # it keeps the choice of stopping short of the zone
