@@ -91,6 +91,9 @@ class Encounter(NamedTuple):
         A game vehicle's Stackelberg role (``leader``, ``follower``, ``auto``; '' for none or not
         known) and its policy's name ('' if not known): declared once, as a QCar 2 would send it
         over the link with its first message.
+    ego_band_m, other_band_m
+        (before, after) the conflict point along each path over which the two lanes' centrelines
+        are close (the network's own shapes; None: straight lines, as on the ideal stage).
     """
 
     other_id: str
@@ -111,6 +114,8 @@ class Encounter(NamedTuple):
     other_keeps_rules: bool = False
     other_role: str = ""
     other_policy: str = ""
+    ego_band_m: tuple[float, float] | None = None
+    other_band_m: tuple[float, float] | None = None
 
 
 class MutualEncounter(NamedTuple):

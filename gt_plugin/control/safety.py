@@ -105,12 +105,23 @@ def footprint_half_m(length_m: float, width_m: float, other_width_m: float,
     return length_m / 2 + (other_width_m / 2 + width_m / 2 * abs(math.cos(angle_rad))) / sin
 
 
+def _reach(length_m: float, width_m: float, other_width_m: float, angle_rad: float,
+           band: tuple[float, float] | None) -> tuple[float, float]:
+    """(before, after) the conflict point: how far a centre can be while its footprint can still
+    overlap the other's band: the straight-line figure, or the lanes' own where measured (the
+    band, plus half its length), whichever is longer."""
+    fp = footprint_half_m(length_m, width_m, other_width_m, angle_rad)
+    if band is None:
+        return fp, fp
+    return max(fp, band[0] + length_m / 2), max(fp, band[1] + length_m / 2)
+
+
 def zone_cleared(view: EgoView, e: Encounter) -> bool:
     """Whether either footprint has left the other's band (at the crossing's own angle)."""
     a = e.crossing_angle_rad
-    return (e.ego_distance_m < -footprint_half_m(view.length_m, view.width_m, e.other_width_m, a)
-            or e.other_distance_m < -footprint_half_m(e.other_length_m, e.other_width_m,
-                                                      view.width_m, a))
+    _, me_out = _reach(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
+    _, o_out = _reach(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
+    return e.ego_distance_m < -me_out or e.other_distance_m < -o_out
 
 
 def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
@@ -122,8 +133,8 @@ def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
     angle, on straight lanes; measured: a car standing 0.1 m outside the straight-line band of a
     137-degree turn was still hit)."""
     d_o = e.other_distance_m - view.uncertainty.other_position_m
-    reach = footprint_half_m(e.other_length_m, e.other_width_m, view.width_m,
-                             e.crossing_angle_rad)
+    reach, _ = _reach(e.other_length_m, e.other_width_m, view.width_m, e.crossing_angle_rad,
+                      e.other_band_m)
     bend = STATIC_CLEARANCE_M * abs(math.cos(e.crossing_angle_rad)) if e.other_inside else 0.0
     return d_o <= reach + bend
 
@@ -136,14 +147,14 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     ``static``: the other stands and stays (it yields by the deadlock rule): it never enters, or
     it stands in the way already (:func:`standing_in_the_way`)."""
     a = e.crossing_angle_rad
-    clear_me = footprint_half_m(view.length_m, view.width_m, e.other_width_m, a) \
-        + options.clearance_m + unc.own_position_m
-    clear_o = footprint_half_m(e.other_length_m, e.other_width_m, view.width_m, a) \
-        + options.clearance_m + unc.other_position_m
+    grow_me = options.clearance_m + unc.own_position_m
+    grow_o = options.clearance_m + unc.other_position_m
+    me_in, me_out = _reach(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
+    o_in, o_out = _reach(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
+    entry, leave = e.ego_distance_m - me_in - grow_me, e.ego_distance_m + me_out + grow_me
     if static:
         t_in = 0.0 if standing_in_the_way(view, e) else math.inf
-        d_o = e.other_distance_m - unc.other_position_m
-        return e.ego_distance_m - clear_me, e.ego_distance_m + clear_me, t_in, d_o + clear_o
+        return entry, leave, t_in, e.other_distance_m - unc.other_position_m + o_out + grow_o
     a_o = a_other
     v_o = e.other_speed_mps + unc.other_speed_mps
     # where the other may be now: its report, moved on by the latency at its fastest
@@ -152,8 +163,8 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     v_o = v_o + a_o * unc.latency_s
     delay = options.start_delay_s if e.other_speed_mps <= 0.0 and unc.other_speed_mps == 0.0 \
         else 0.0
-    t_in = delay + _time_to(d_o - clear_o, v_o, a_o)
-    return e.ego_distance_m - clear_me, e.ego_distance_m + clear_me, t_in, d_o + clear_o
+    t_in = delay + _time_to(d_o - o_in - grow_o, v_o, a_o)
+    return entry, leave, t_in, d_o + o_out + grow_o
 
 
 def _stop_m(view: EgoView, v: float, dt: float, b: float) -> float:
@@ -234,7 +245,9 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     # cars both braking is the outcome that ends slowest and soonest
     v = max(view.speed_mps + unc.own_speed_mps, 0.0)
     stop = _stop_m(view, v, 0.0, b) if v > 0 else 0.0
-    blocked = any(e.other_id in static for e in encounters)  # going through one is no way out
+    # going through a car that stands in the way is no way out
+    blocked = any((e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)
+                  and standing_in_the_way(view, e) for e in encounters if e.known)
     if blocked or all(to_entry + options.clearance_m + unc.own_position_m - stop > 0
                       for to_entry, _, _, _ in zones):
         return lo, True

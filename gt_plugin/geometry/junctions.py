@@ -22,9 +22,11 @@ from typing import Iterator, NamedTuple, Protocol, Sequence
 from gt_plugin.geometry.paths import Conflict, LaneSource, Path, find_conflict, lane_path
 
 __all__ = ["LinkSource", "Link", "Passage", "junction_of", "LinkTable", "Occupant",
-           "JunctionIndex", "passages_ahead", "APART_M"]
+           "JunctionIndex", "passages_ahead", "APART_M", "BAND_M"]
 
 APART_M = 2.5  # [m] two paths this far apart leave room for two cars side by side
+BAND_M = 2.0  # [m] centrelines closer than this: two cars' footprints (1.8 m wide) may touch
+BAND_LOOKBACK_M = 30.0  # [m] how far before a chain the bands are measured
 
 
 class LinkSource(LaneSource, Protocol):
@@ -170,7 +172,8 @@ class LinkTable:
             raw = find_conflict(pa, pb)
             if raw is not None:
                 c = Conflict(raw.s_a - pa.lengths[0], raw.s_b - pb.lengths[0], raw.angle_rad,
-                             raw.point)
+                             raw.point, _band(pa, pb, raw.s_a, a.length_m),
+                             _band(pb, pa, raw.s_b, b.length_m))
         self._pairs[key] = c
         return c
 
@@ -232,6 +235,27 @@ def passages_ahead(passages: Sequence[Passage], s_m: float, reach_m: float,
             break
         if p.s_end_m + behind_m >= s_m:
             yield p
+
+
+def _band(path: Path, other: Path, s_point: float, chain_m: float) -> tuple[float, float]:
+    """(before, after) ``s_point`` along ``path``, within its approach lane and its chain, over
+    which ``path`` stays within ``BAND_M`` of ``other`` (0.25 m samples; after the chain a merged
+    pair is on one lane, where car-following keeps them apart)."""
+    start = max(path.lengths[0] - BAND_LOOKBACK_M, 0.0)
+    end = path.lengths[0] + chain_m
+    step = 0.25
+
+    def close(s: float) -> bool:
+        x, y, _ = path.pose_at(s)
+        return _distance_to(other, (x, y)) < BAND_M
+
+    s_in = s_point
+    while s_in - step >= start and close(s_in - step):
+        s_in -= step
+    s_out = s_point
+    while s_out + step <= end and close(s_out + step):
+        s_out += step
+    return s_point - s_in, s_out - s_point
 
 
 def _distance_to(path: Path, point: tuple[float, float]) -> float:

@@ -129,12 +129,19 @@ class Path:
 
 @dataclass(frozen=True)
 class Conflict:
-    """Where two paths cross: arc lengths on each, and the angle between travel directions."""
+    """Where two paths cross: arc lengths on each, and the angle between travel directions.
+
+    ``band_a`` / ``band_b``: where the paths are close, as measured from the lanes' own shapes
+    (:meth:`gt_plugin.geometry.junctions.LinkTable.conflict`): (before, after) the conflict point
+    along each path [m] over which its centreline is within ``BAND_M`` of the other's; None where
+    not measured (straight-line geometry then stands in)."""
 
     s_a: float
     s_b: float
     angle_rad: float
     point: Point
+    band_a: tuple[float, float] | None = None
+    band_b: tuple[float, float] | None = None
 
 
 def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> Path:

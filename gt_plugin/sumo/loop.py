@@ -312,7 +312,8 @@ def _view(world: SumoWorld, gid: str, g: _Game, obs: dict[str, VehicleObservatio
                           occ.to_start_m <= 0 or other.lane_id.startswith(":"),
                           oid in games, mine.s_start_m <= h.s_m or me.lane_id.startswith(":"),
                           oid not in games and world.keeps_right_of_way(oid),
-                          *(_declared(games[oid]) if oid in games else ("", "")))
+                          *(_declared(games[oid]) if oid in games else ("", "")),
+                          c.band_a, c.band_b)
             found[oid] = (e, occ.passage, occ.to_start_m)
     mutual = []
     if len(found) > 1:
