@@ -45,9 +45,9 @@ def _figure(rates: dict, cases: list[str], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     panels = [(cid, what) for cid in cases for what in ("collision", "deadlock")]
-    fig, axes = plt.subplots(len(panels), len(POLICIES), figsize=(4.2 * len(POLICIES),
-                                                                    2.9 * len(panels)),
-                             squeeze=False)
+    fig, axes = plt.subplots(len(panels), len(POLICIES), figsize=(4.6 * len(POLICIES),
+                                                                    3.1 * len(panels)),
+                             squeeze=False, constrained_layout=True)
     for r, (cid, what) in enumerate(panels):
         for c, policy in enumerate(POLICIES):
             ax = axes[r][c]
@@ -59,7 +59,7 @@ def _figure(rates: dict, cases: list[str], path: Path) -> None:
             ax.set_yticks(range(len(LATENCY_MS)), [f"{ms:g}" for ms in LATENCY_MS])
             ax.set_xlabel("sensing noise factor")
             ax.set_ylabel("latency [ms]")
-            ax.set_title(f"{cid} {what} [%], policy {policy}")
+            ax.set_title(f"{cid} {what} [%], policy {policy}", fontsize=10)
     fig.colorbar(im, ax=axes, shrink=0.6, label="share of trials")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -72,7 +72,18 @@ def main() -> int:
     ap.add_argument("--cases", default="3A,1A", help="hardware case ids")
     ap.add_argument("--csv", type=Path, help="write every cell's rates here")
     ap.add_argument("--figure", type=Path, help="write the heat maps here (PNG)")
+    ap.add_argument("--from-csv", type=Path, metavar="CSV",
+                    help="draw --figure from a --csv written before, running nothing")
     args = ap.parse_args()
+    if args.from_csv:
+        with open(args.from_csv, newline="", encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+        rates = {(r["policy"], r["case"], float(r["noise_factor"]), float(r["latency_ms"])):
+                 {"collision": float(r["collision_share"]), "deadlock": float(r["deadlock_share"])}
+                 for r in rows}
+        if args.figure:
+            _figure(rates, list(dict.fromkeys(r["case"] for r in rows)), args.figure)
+        return 0
     wanted = [c.strip() for c in args.cases.split(",") if c.strip()]
     by_id = {c.id: c for c in load_cases(scenario_path("paper_hardware"))}
     cases = [by_id[c] for c in wanted]
