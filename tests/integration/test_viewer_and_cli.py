@@ -99,3 +99,19 @@ def test_every_argument_has_help_and_no_raw_markup(module):
     for ln in opts:  # an option line with nothing after its name has its help on the next line
         name, _, rest = ln.strip().partition("  ")
         assert rest.strip() or h.split(ln, 1)[1].splitlines()[1].startswith(" " * 10), ln
+
+
+@pytest.mark.parametrize("module, args", [
+    ("gt_plugin.run", ["--output"]), ("gt_plugin.run", ["--trace"]),
+    ("gt_plugin.batch", ["paper_hardware", "--stage", "ideal", "--output"]),
+    ("gt_plugin.batch", ["paper_hardware", "--stage", "ideal", "--traces"]),
+    ("hil_bridge.run", ["--output"]), ("hil_bridge.run", ["--trace"]),
+    ("hil_bridge.run", ["--faults"]), ("gt_plugin.run_qlabs", ["--case", "3A", "--trace"]),
+])
+def test_an_output_into_a_missing_folder_is_one_line(tmp_path, module, args):
+    target = tmp_path / "no" / "such" / "out.csv"
+    r = _cli(module, *args, str(target))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "does not exist" in lines[0], r.stderr
+    assert not target.parent.exists()
