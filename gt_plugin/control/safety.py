@@ -47,7 +47,7 @@ from typing import Iterable, Sequence
 from gt_plugin.control.policy import EgoView, Encounter, Uncertainty
 
 __all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared",
-           "footprint_half_m", "standing_in_the_way", "MIN_SIN", "STATIC_CLEARANCE_M"]
+           "footprint_half_m", "standing_in_the_way", "MIN_SIN"]
 
 
 @dataclass(frozen=True)
@@ -90,7 +90,6 @@ def _time_to(dist: float, v: float, a: float, v_cap: float = math.inf) -> float:
 
 
 MIN_SIN = math.sin(math.radians(3.0))  # paths meeting at under 3 degrees: treated as at 3
-STATIC_CLEARANCE_M = 1.5  # around a vehicle that stands in a junction (see zone_clear_times)
 
 
 def footprint_half_m(length_m: float, width_m: float, other_width_m: float,
@@ -126,17 +125,13 @@ def zone_cleared(view: EgoView, e: Encounter) -> bool:
 
 def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
     """Whether the other, standing where it is reported (nearest within its position bound),
-    may have its footprint across the band the ego's sweeps: then the ego cannot pass it.
-
-    Inside a junction the straight-line bands are too narrow for the curved lanes of a turn: a
-    further ``STATIC_CLEARANCE_M`` times ``|cos a|`` there (none where the paths cross at a right
-    angle, on straight lanes; measured: a car standing 0.1 m outside the straight-line band of a
-    137-degree turn was still hit)."""
+    may have its footprint across the band the ego's sweeps: then the ego cannot pass it (the
+    band measured from the lanes where the loop gives it, so curved lanes inside a junction count
+    as they are)."""
     d_o = e.other_distance_m - view.uncertainty.other_position_m
     reach, _ = _reach(e.other_length_m, e.other_width_m, view.width_m, e.crossing_angle_rad,
                       e.other_band_m)
-    bend = STATIC_CLEARANCE_M * abs(math.cos(e.crossing_angle_rad)) if e.other_inside else 0.0
-    return d_o <= reach + bend
+    return d_o <= reach
 
 
 def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: SafetyOptions,
