@@ -24,13 +24,13 @@ from typing import IO, Callable, Iterator, Sequence
 
 import numpy as np
 
-from gt_plugin.cli import UserError, add_params_and_policy, check_output_path, fail
+from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, fail,
+                           fixed_params)
 from gt_plugin.data import ShippedDataError, scenario_path
-from gt_plugin.game import GameParams, warm_up
-from gt_plugin.jobs import Progress, ordered, run_dask, run_local
+from gt_plugin.game import warm_up
+from gt_plugin.jobs import Progress, run_dask, run_local, write_in_order
 from gt_plugin.measure.recorder import PairResult
 from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS
-from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.scenario import CaseSpec, ScenarioError, load_cases
 from gt_plugin.stages import LATENCY_SKIP_S, STAGE_NAMES, Stage, StageError, make_stage
 
@@ -250,15 +250,6 @@ def _stage(args: argparse.Namespace) -> Stage:
     return make_stage(args.stage, **options)
 
 
-def _base(args: argparse.Namespace) -> GameParams:
-    """The base game parameters the scenario file's own values override (``--params``)."""
-    pset = load_params(args.params)
-    if pset.v_desired_from_world or pset.action_fractions or pset.d_safe_margin_m is not None:
-        raise UsageError(f"--params {args.params}: the set derives values from each SUMO "
-                         "vehicle ([derive]); the batch's pair cases take sets without it")
-    return pset.base
-
-
 def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args = _parser().parse_args(argv)
@@ -279,10 +270,7 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
     check_output_path(args.traces, "--traces", folder=True)
     scenarios = scenario_path(args.scenarios)
     stage = _stage(args)
-    try:
-        cases = load_cases(scenarios, _base(args))
-    except ParamSetError as exc:
-        raise UsageError(str(exc)) from None
+    cases = load_cases(scenarios, fixed_params(args.params, "the batch's pair cases"))
     if args.only:
         wanted = [x.strip() for x in args.only.split(",") if x.strip()]
         known = {c.id for c in cases}
@@ -318,15 +306,10 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
         workers = 1 if args.stage == "qlabs" else args.workers
         source = lambda: run_local(run_trial, tasks, workers, error_row)  # noqa: E731
     progress = Progress(len(tasks), f"trials of {len(cases)} cases", progress_stream)
-    failed = failed_before  # error rows kept from before a resume still make the batch fail
-    try:
-        for row in ordered(source(), len(tasks)):
-            writer.writerow(row)
-            out.flush()
-            failed += bool(row["error"])
-            progress.tick(row["scenario"])
+    try:  # error rows kept from before a resume still make the batch fail
+        failed = failed_before + write_in_order(source(), len(tasks), writer, out, progress,
+                                                lambda row: row["scenario"])
     finally:
-        progress.close()
         if out is not sys.stdout:
             out.close()
     if failed:

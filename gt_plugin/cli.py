@@ -10,13 +10,17 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from gt_plugin.control import POLICY_NAMES
-from gt_plugin.paramsets import SHIPPED_SETS
+from gt_plugin.game import GameParams
+from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
+
+if TYPE_CHECKING:  # the port to SUMO is imported when a world starts, not before
+    from gt_plugin.sumo.world import SumoWorld
 
 __all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail",
-           "add_params_and_policy", "add_viewer"]
+           "add_params_and_policy", "add_viewer", "fixed_params", "start_world"]
 
 
 class UserError(Exception):
@@ -76,6 +80,36 @@ def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
                     help="control policy of game vehicles without gt.policy: paper (the paper's "
                          "algorithm, the default) or safe (robust to estimation error, deadlock "
                          "breaking, SUMO's right of way, a safety filter)")
+
+
+def fixed_params(name: str, who: str) -> GameParams:
+    """The base game parameters of ``--params NAME`` for ``who``, whose cars are not SUMO
+    vehicles to derive values from (the pair cases, the QCars): a set with ``[derive]`` is a
+    one-line error, as is a set that cannot be read."""
+    try:
+        pset = load_params(name)
+    except ParamSetError as exc:
+        raise UserError(str(exc)) from None
+    if pset.derives:
+        raise UserError(f"--params {name}: the set derives values from each SUMO vehicle "
+                        f"([derive], for --scale 1 in gt_plugin.run); {who} take sets without it")
+    return pset.base
+
+
+def start_world(config: Path, sumo_args: list[str], traci: bool = False, gui: bool = False
+                ) -> "SumoWorld":
+    """Start SUMO on ``config`` for a command line: a refusal (SUMO's own reason) or ``--gui``
+    without a display is a one-line :class:`UserError`."""
+    from gt_plugin.sumo.world import (GuiUnavailableError, SumoStartError, SumoWorld,
+                                      sumo_binary_env)
+
+    sumo_binary_env()
+    try:
+        return SumoWorld(config, sumo_args, traci=traci, gui=gui)
+    except GuiUnavailableError as exc:
+        raise UserError(str(exc)) from None
+    except SumoStartError as exc:
+        raise UserError(f"{config}: SUMO refused to start: {exc}") from None
 
 
 def add_viewer(ap: argparse.ArgumentParser) -> None:

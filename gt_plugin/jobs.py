@@ -8,13 +8,14 @@ simulation per process.
 
 from __future__ import annotations
 
+import csv
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from typing import IO, Callable, Iterable, Iterator, Sequence, TypeVar
 
 from gt_plugin.cli import UserError
 
-__all__ = ["Row", "run_local", "run_dask", "ordered", "Progress"]
+__all__ = ["Row", "run_local", "run_dask", "ordered", "Progress", "write_in_order"]
 
 Row = dict[str, str]
 T = TypeVar("T")
@@ -111,3 +112,20 @@ class Progress:
 def _clock(s: float) -> str:
     m, sec = divmod(int(s), 60)
     return f"{m}:{sec:02d}"
+
+
+def write_in_order(results: Iterable[tuple[int, Row]], n: int, writer: csv.DictWriter,
+                   out: IO[str], progress: Progress, now: Callable[[Row], str]) -> int:
+    """Write every row in task order, flushed as soon as all earlier ones are in (a killed run
+    loses nothing written), ticking ``progress`` with ``now(row)``; returns how many rows carry
+    an error. The progress line is closed whatever happens."""
+    failed = 0
+    try:
+        for row in ordered(results, n):
+            writer.writerow(row)
+            out.flush()
+            failed += bool(row["error"])
+            progress.tick(now(row))
+    finally:
+        progress.close()
+    return failed

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Sequence
 
 from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
-                           fail, split_sumo_args)
+                           fail, split_sumo_args, start_world)
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
 from gt_plugin.outputs import RunOutputs, print_summary
@@ -74,21 +74,12 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(str(exc)) from None
     base = pset.base
 
-    from gt_plugin.sumo.world import (GuiUnavailableError, SumoStartError, SumoWorld,
-                                      sumo_binary_env)
-
-    sumo_binary_env()
     sumo_args = ["--collision.check-junctions", "true"]
     if args.seed is not None:
         sumo_args += ["--seed", str(args.seed)]
     if args.end is not None:
         sumo_args += ["--end", str(args.end)]
-    try:
-        world = SumoWorld(cfg.path, sumo_args + extra, traci=args.traci, gui=args.gui)
-    except GuiUnavailableError as exc:
-        raise UserError(str(exc)) from None
-    except SumoStartError as exc:
-        raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
+    world = start_world(cfg.path, sumo_args + extra, args.traci, args.gui)
     outputs: RunOutputs | None = None
     try:
         step = world.step_length_s()

@@ -19,12 +19,10 @@ from pathlib import Path
 from typing import Sequence
 
 from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
-                           fail, split_sumo_args)
+                           fail, fixed_params, split_sumo_args, start_world)
 from gt_plugin.data import shipped_demo
-from gt_plugin.game import GameParams
 from gt_plugin.geometry import PathError
 from gt_plugin.outputs import RunOutputs, print_summary
-from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
 from gt_plugin.sumo.config import SumoConfigError, read_config
@@ -96,19 +94,6 @@ def _params(args: argparse.Namespace) -> HilParams:
     return p
 
 
-def _base(name: str) -> GameParams:
-    """The base game parameters of ``--params``: QCars take sets without per-vehicle rules."""
-    try:
-        pset = load_params(name)
-    except ParamSetError as exc:
-        raise UserError(str(exc)) from None
-    if pset.v_desired_from_world or pset.action_fractions or pset.d_safe_margin_m is not None:
-        raise UserError(f"--params {name}: the set derives values from each SUMO vehicle "
-                        "([derive], for --scale 1 in gt_plugin.run); the hil stage's QCars take "
-                        "sets without it")
-    return pset.base
-
-
 def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
     if args.pal and not args.realtime:
         raise UserError("--pal drives a real car: it needs --realtime")
@@ -116,12 +101,9 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
     check_output_path(args.faults, "--faults")
     check_output_path(args.output, "--output")
     check_output_path(args.trace, "--trace")
-    base = _base(args.params)
+    base = fixed_params(args.params, "the hil stage's QCars")
     cfg = read_config(args.config if args.config is not None else shipped_demo())
     scan_route_files(cfg.route_files, base)
-
-    from gt_plugin.sumo.world import (GuiUnavailableError, SumoStartError, SumoWorld,
-                                      sumo_binary_env)
 
     def make_car(vid: str, seed: int) -> QCar2:
         if vid == args.pal:
@@ -129,14 +111,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
         return SimulatedQCar2(seed=seed, drivetrain=params.drivetrain, sensors=params.sensors,
                               pwm_limit=params.pi.limit)
 
-    sumo_binary_env()
     sumo_args = ["--collision.check-junctions", "true", "--seed", str(args.seed)]
-    try:
-        world = SumoWorld(cfg.path, sumo_args + extra, traci=args.traci, gui=args.gui)
-    except GuiUnavailableError as exc:
-        raise UserError(str(exc)) from None
-    except SumoStartError as exc:
-        raise UserError(f"{cfg.path}: SUMO refused to start: {exc}") from None
+    world = start_world(cfg.path, sumo_args + extra, args.traci, args.gui)
     outputs = RunOutputs(cfg.path, args.output, args.trace)
     try:
         begin = world.time_s()

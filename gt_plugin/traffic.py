@@ -28,7 +28,7 @@ from typing import IO, Sequence
 
 from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
 from gt_plugin.control import POLICY_NAMES, ROLE_NAMES
-from gt_plugin.jobs import Progress, Row, ordered, run_dask, run_local
+from gt_plugin.jobs import Progress, Row, run_dask, run_local, write_in_order
 from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
 from gt_plugin.specs import SpecError
@@ -315,15 +315,10 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
     source = (run_dask(run_task, tasks, args.scheduler, error_row) if args.scheduler
               else run_local(run_task, tasks, args.workers, error_row))
     progress = Progress(len(tasks), "runs", stream)
-    failed = 0
     try:
-        for row in ordered(source, len(tasks)):
-            writer.writerow(row)
-            out.flush()
-            failed += bool(row["error"])
-            progress.tick(f"{row['model']} {row['share']} seed {row['seed']}")
+        failed = write_in_order(source, len(tasks), writer, out, progress,
+                                lambda row: f"{row['model']} {row['share']} seed {row['seed']}")
     finally:
-        progress.close()
         if out is not sys.stdout:
             out.close()
     if failed:

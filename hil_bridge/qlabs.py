@@ -133,6 +133,7 @@ class QLabsScene:
         self.timeout_s = timeout_s
         self.origin_m = origin_m
         self._qlabs: Any = None
+        self._qcar2: Any = None  # qvl.qcar2, once open
         self._cars: dict[int, Any] = {}
         self._models: list[str] = []
         self._rt: Any = None

@@ -269,6 +269,13 @@ def cleared(view: EgoView, e: Encounter) -> bool:
             or e.other_distance_m < -(e.other_length_m + view.width_m) / 2)
 
 
+def signal_separates(e: Encounter) -> bool:
+    """Whether a red (or red-yellow) light keeps the pair apart: either one faces it and has not
+    entered the junction yet."""
+    return (e.other_signal in RED_STATES and not e.other_inside) or \
+        (e.ego_signal in RED_STATES and not e.ego_inside)
+
+
 def reach_m(speed_mps: float, params: GameParams) -> float:
     """The farthest the model lets a vehicle advance over the horizon [m, controller units]: every
     step ``v <- v + a_max dt`` with the largest candidate action, ``d <- d - v dt``."""
@@ -363,9 +370,8 @@ class PaperPolicy:
                 continue
             if cleared(view, e):
                 continue
-            if (e.other_signal in RED_STATES and not e.other_inside) or \
-                    (e.ego_signal in RED_STATES and not e.ego_inside):
-                continue  # the signal keeps them apart
+            if signal_separates(e):
+                continue
             if self.ignores(view, e):
                 continue
             e = self.game_encounter(view, e)

@@ -69,8 +69,8 @@ import math
 from dataclasses import dataclass
 
 from gt_plugin.control.controllers import Controller
-from gt_plugin.control.policy import (RED_STATES, REST_SPEED_MPS, Decision, EgoView, Encounter,
-                                      PaperPolicy, PolicyOptions, cleared)
+from gt_plugin.control.policy import (REST_SPEED_MPS, Decision, EgoView, Encounter, PaperPolicy,
+                                      PolicyOptions, cleared, signal_separates)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, standing_in_the_way,
                                       zone_cleared)
 
@@ -101,7 +101,7 @@ class LivenessOptions:
 
 
 class SafePolicy(PaperPolicy):
-    """The paper policy with the deadlock breaking of the module docstring."""
+    """The paper policy with the rules of the module docstring on top."""
 
     name = "safe"
 
@@ -184,9 +184,8 @@ class SafePolicy(PaperPolicy):
         guard = [e for e in view.encounters
                  if e.known and not zone_cleared(view, e)
                  and (e.other_id in self._skipped or (
-                     not self.ignores(view, e) and not self._defers_to_me(view, e, a_max, b_max)
-                     and not (e.other_signal in RED_STATES and not e.other_inside)
-                     and not (e.ego_signal in RED_STATES and not e.ego_inside)))]
+                     not self.ignores(view, e) and not signal_separates(e)
+                     and not self._defers_to_me(view, e, a_max, b_max)))]
         if not guard:
             return d
         accel, changed = filter_command(view, d.accel_mps2, [a * k for a in acts], p.dt_s, guard,

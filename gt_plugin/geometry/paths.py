@@ -66,17 +66,9 @@ class Path:
     def offset_of(self, lane_id: str) -> float | None:
         return self._offset_map.get(lane_id)
 
-    def index_of(self, lane_id: str) -> int | None:
-        """Position of a lane in ``lanes`` (None if not on the path)."""
-        return self._index_map.get(lane_id)
-
     @cached_property
     def _offset_map(self) -> dict[str, float]:
         return dict(self.offsets)
-
-    @cached_property
-    def _index_map(self) -> dict[str, int]:
-        return {ln: k for k, ln in enumerate(self.lanes)}
 
     @cached_property
     def _polyline(self) -> tuple[tuple[Point, ...], tuple[float, ...], tuple[str, ...]]:

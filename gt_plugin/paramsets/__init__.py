@@ -63,6 +63,12 @@ class ParamSet:
     action_fractions: tuple[float, ...] = ()
     d_safe_margin_m: float | None = None
 
+    @property
+    def derives(self) -> bool:
+        """Whether the set takes values from each SUMO vehicle (its ``[derive]`` table)."""
+        return self.v_desired_from_world or bool(self.action_fractions) \
+            or self.d_safe_margin_m is not None
+
     def actions_for(self, accel_mps2: float, decel_mps2: float, scale: float
                     ) -> tuple[float, ...] | None:
         """The candidate accelerations [controller m/s^2] of a vehicle with these vType limits

@@ -88,9 +88,9 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
                 accels[i] = float(ctrls[i].decide(me, (Partner(me.distance_m, other,
                                                                crossing_angle_rad),)))
             else:
-                accels[i] = pol.decide(_view(PAIR_NAMES[i], PAIR_NAMES[1 - i], me, other,
-                                             crossing_angle_rad, body, t, ctrls[1 - i],
-                                             policies[1 - i])).accel_mps2 / WORLD_SCALE
+                accels[i] = pol.decide(pair_view(PAIR_NAMES[i], PAIR_NAMES[1 - i], me, other,
+                                                 crossing_angle_rad, body, t, ctrls[1 - i],
+                                                 policies[1 - i])).accel_mps2 / WORLD_SCALE
             elapsed_us = (clock_ns() - t0) / 1000.0 if ctrls[i].is_game else math.nan
             rec.vehicle(t, PAIR_NAMES[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
                         accels[i], elapsed_us)
@@ -105,10 +105,11 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
 WORLD_SCALE = 10.0  # the policy sees the pair as the SUMO stage does: full-scale metres, 1:10
 
 
-def _view(me_id: str, other_id: str, me: VehicleState, other: VehicleState, angle: float,
-          body: Body, t: float, other_ctrl: Controller,
-          other_policy: VehiclePolicy | None) -> EgoView:
-    """What one of the pair knows in the kinematic model: the true states, in the full-scale
+def pair_view(me_id: str, other_id: str, me: VehicleState, other: VehicleState, angle: float,
+              body: Body, t: float, other_ctrl: Controller,
+              other_policy: VehiclePolicy | None) -> EgoView:
+    """What one of the pair knows (its state and the other's, as given: the true ones in the
+    kinematic model; the qlabs stage gives its estimates), in the full-scale
     world units the SUMO and hil stages give the policy (``WORLD_SCALE`` metres per QCar metre),
     so that its world-unit thresholds mean the same on every stage."""
     k = WORLD_SCALE

@@ -25,22 +25,19 @@ from typing import Callable, ClassVar
 
 import numpy as np
 
-from gt_plugin.control import (Controller, EgoView, Encounter, Uncertainty, VehiclePolicy,
-                               make_policy)
+from gt_plugin.control import Controller, EgoView, Uncertainty, VehiclePolicy, make_policy
 from gt_plugin.game import VehicleState, warm_up
 from gt_plugin.geometry import QCAR2_BODY
 from gt_plugin.measure.metrics import summarise_latency
 from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
 from gt_plugin.scenario import CaseSpec, build_controller
+from gt_plugin.stages.ideal import WORLD_SCALE, pair_view
 from hil_bridge import DelayedLink, HilParams, PalQCar2, QCarDriver
 from hil_bridge.driver import BrakingResponse, braking_response
 from hil_bridge.protocol import QCar2, stop_and_terminate
 from hil_bridge.qlabs import QLabsScene
 
 __all__ = ["QLabsStage", "run_case_on_qlabs"]
-
-WORLD_SCALE = 10.0  # the policy's world units, as on every stage: full-scale metres
-
 
 @dataclass
 class _Car:
@@ -174,29 +171,28 @@ def _script(c: _Car, model_dt_s: float, period_s: float, scene: QLabsScene) -> N
 
 def _view(c: _Car, other: _Car, pos_m: float, v_mps: float, t: float, params: HilParams,
           braking: BrakingResponse | None, case: CaseSpec) -> EgoView | None:
-    """What car ``c`` knows, in world units (None: no word from the other yet).
+    """What car ``c`` knows (None: no word from the other yet): the ideal stage's view of the
+    pair, from its own odometry and the other's last report, with its uncertainty and braking.
 
-    Its uncertainty and braking are the hil stage's models (``HilParams.bounds``,
-    ``braking_response``): QLabs does not publish its virtual sensors' errors, so the bounds of
-    the simulated QCar 2 stand in for them, an assumption a QLabs run would have to check."""
+    Those are the hil stage's models (``HilParams.bounds``, ``braking_response``): QLabs does not
+    publish its virtual sensors' errors, so the bounds of the simulated QCar 2 stand in for them,
+    an assumption a QLabs run would have to check."""
     k = WORLD_SCALE
     msg = other.link.receive(t)
     if msg is None:
         return None
     acts = case.params.actions_mps2
     b = params.bounds(pos_m, v_mps, msg.position_m, msg.speed_mps, max(abs(a) for a in acts))
-    unc = Uncertainty(b.own_position_m * k, b.own_speed_mps * k, b.other_position_m * k,
-                      b.other_speed_mps * k, t - msg.sent_s)
-    role = getattr(other.controller, "role", "") if other.controller.is_game else ""
-    e = Encounter(other.name, (c.d0_m - pos_m) * k, (other.d0_m - msg.position_m) * k,
-                  msg.speed_mps * k, case.params.crossing_angle_rad, QCAR2_BODY.length_m * k,
-                  QCAR2_BODY.width_m * k, other_is_game=other.controller.is_game,
-                  other_role=role, other_policy=other.policy.name if other.policy else "")
+    view = pair_view(c.name, other.name, VehicleState(c.d0_m - pos_m, v_mps),
+                     VehicleState(other.d0_m - msg.position_m, msg.speed_mps),
+                     case.params.crossing_angle_rad, QCAR2_BODY, t, other.controller,
+                     other.policy)
     delay, decel = (braking.delay_s, braking.decel_mps2 * k) if braking is not None \
         else (0.0, math.inf)
-    return EgoView(c.name, v_mps * k, QCAR2_BODY.length_m * k, QCAR2_BODY.width_m * k, k,
-                   encounters=(e,), time_s=t, uncertainty=unc, brake_delay_s=delay,
-                   brake_decel_mps2=decel)
+    return view._replace(
+        uncertainty=Uncertainty(b.own_position_m * k, b.own_speed_mps * k,
+                                b.other_position_m * k, b.other_speed_mps * k, t - msg.sent_s),
+        brake_delay_s=delay, brake_decel_mps2=decel)
 
 
 @dataclass(frozen=True)

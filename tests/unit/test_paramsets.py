@@ -17,6 +17,7 @@ def test_shipped_sets_are_found_by_name():
 def test_full_scale_derives_from_the_world():
     fs = load_params("full-scale")
     assert fs.v_desired_from_world and fs.d_safe_margin_m is not None and fs.action_fractions
+    assert fs.derives and not PAPER.derives
     assert fs.base.horizon_steps * fs.base.dt_s >= 3.0  # sees a junction at urban speed
     acts = fs.actions_for(2.6, 4.5, 1.0)
     assert acts[0] == -4.5 and acts[-1] == 2.6 and 0.0 in acts
