@@ -6,8 +6,9 @@ Imports numpy and numba only; no simulator, no I/O.
 from gt_plugin.game.params import PARAM_FIELDS, GameParams, VehicleState
 from gt_plugin.game.nplayer import (MAX_PASSES, NSolution, PairConflict, solve_nash_n,
                                     solve_stackelberg_n)
-from gt_plugin.game.reference import (reference_nash, reference_player_cost_n,
-                                      reference_potential_n, reference_stackelberg)
+from gt_plugin.game.reference import (reference_nash, reference_nash_n, reference_player_cost_n,
+                                      reference_potential_n, reference_stackelberg,
+                                      reference_stackelberg_n)
 from gt_plugin.game.solution import JointDecision
 from gt_plugin.game.solvers import (free_action, nash_action, solve_nash, solve_stackelberg,
                                     stackelberg_action, warm_up)
@@ -32,4 +33,6 @@ __all__ = [
     "solve_stackelberg_n",
     "reference_player_cost_n",
     "reference_potential_n",
+    "reference_nash_n",
+    "reference_stackelberg_n",
 ]

@@ -18,7 +18,7 @@ from gt_plugin.game.params import GameParams, VehicleState
 from gt_plugin.game.solution import JointDecision
 
 __all__ = ["reference_nash", "reference_stackelberg", "reference_player_cost_n",
-           "reference_potential_n"]
+           "reference_potential_n", "reference_nash_n", "reference_stackelberg_n"]
 
 
 def reference_nash(ego: VehicleState, other: VehicleState, params: GameParams) -> JointDecision:
@@ -111,3 +111,159 @@ def reference_potential_n(speeds: list[float], conflicts: list[PairConflict],
         t_j = predict(VehicleState(c.d_j_m, speeds[c.j]), u[c.j], pp)
         c_sum += collision_cost(t_i, t_j, pp)
     return f + params.theta_collision * c_sum
+
+
+class _NGame:
+    """A many-player game as the literal model sees it: each player's own cost per action and
+    each pair's collision term per joint action, from :func:`predict` and :func:`collision_cost`
+    (not cached across calls; the tests build one per game)."""
+
+    def __init__(self, speeds: list[float], conflicts: list[PairConflict],
+                 params: GameParams) -> None:
+        self.n_players = len(speeds)
+        self.acts = params.actions_mps2
+        self.th_c = params.theta_collision
+        self.conflicts = conflicts
+        self.own = [[own_cost(predict(VehicleState(0.0, v), u, params), u, params)
+                     for u in self.acts] for v in speeds]
+        self.pair: list[list[list[float]]] = []
+        for c in conflicts:
+            pp = _pair_params(c, params)
+            t_i = [predict(VehicleState(c.d_i_m, speeds[c.i]), u, pp) for u in self.acts]
+            t_j = [predict(VehicleState(c.d_j_m, speeds[c.j]), u, pp) for u in self.acts]
+            self.pair.append([[collision_cost(a, b, pp) for b in t_j] for a in t_i])
+
+    def coll(self, i: int, a: int, u: list[int]) -> float:
+        """Player i's collision terms with action a against the others' actions in u, summed in
+        the order of the conflict list."""
+        total = 0.0
+        for q, c in enumerate(self.conflicts):
+            if c.i == i:
+                total += self.pair[q][a][u[c.j]]
+            elif c.j == i:
+                total += self.pair[q][u[c.i]][a]
+        return total
+
+    def cost(self, i: int, a: int, u: list[int]) -> float:
+        return self.own[i][a] + self.th_c * self.coll(i, a, u)
+
+    def with_other(self, i: int, k: int, a: int, u: list[int]) -> float:
+        """The collision term between player i (action a) and player k (its action in u)."""
+        for q, c in enumerate(self.conflicts):
+            if (c.i, c.j) == (i, k):
+                return self.pair[q][a][u[k]]
+            if (c.i, c.j) == (k, i):
+                return self.pair[q][u[k]][a]
+        return 0.0
+
+    def potential(self, u: list[int]) -> float:
+        f = sum(self.own[i][u[i]] for i in range(self.n_players))
+        c = 0.0
+        for q, cf in enumerate(self.conflicts):
+            c += self.pair[q][u[cf.i]][u[cf.j]]
+        return f + self.th_c * c
+
+    def free(self) -> list[int]:
+        """Every player's own-cost optimum (the first on ties)."""
+        return [min(range(len(self.acts)), key=lambda a: (row[a], a)) for row in self.own]
+
+    def best_response_dynamics(self, u: list[int], movers: list[int], tie_player: int,
+                               max_passes: int) -> tuple[list[int], bool]:
+        """Players in ``movers`` switch in turn to a strictly better action (among equal best,
+        the lower collision with ``tie_player`` if >= 0, then the lower index) until a pass
+        changes nothing; at the cap, the visited profile of lowest potential."""
+        u = list(u)
+        best_f, best_u = self.potential(u), list(u)
+        for _ in range(max_passes):
+            changed = False
+            for i in movers:
+                cur = u[i]
+                cur_cost = self.cost(i, cur, u)
+                pick, pick_cost, pick_tie = cur, cur_cost, math.inf
+                for a in range(len(self.acts)):
+                    if a == cur:
+                        continue
+                    c = self.cost(i, a, u)
+                    if c >= cur_cost:
+                        continue
+                    tie = self.with_other(i, tie_player, a, u) if tie_player >= 0 else 0.0
+                    if c < pick_cost or (c == pick_cost and (tie, a) < (pick_tie, pick)):
+                        pick, pick_cost, pick_tie = a, c, tie
+                if pick != cur:
+                    u[i] = pick
+                    changed = True
+            f = self.potential(u)
+            if f < best_f:
+                best_f, best_u = f, list(u)
+            if not changed:
+                return u, True
+        return best_u, False
+
+    def ego_reply(self, u: list[int]) -> int:
+        """A follower ego's best response: ties towards the lower collision cost of the others,
+        then the lower index."""
+        return min(range(len(self.acts)),
+                   key=lambda a: (self.cost(0, a, u), self.coll(0, a, u), a))
+
+
+def reference_nash_n(speeds: list[float], conflicts: list[PairConflict], params: GameParams,
+                     max_passes: int = 50) -> tuple[tuple[int, ...], float, bool]:
+    """Best-response dynamics on the N-player potential, literally: from every player's free
+    action, players 0, 1, ... in turn. Returns (profile, potential, converged)."""
+    g = _NGame(speeds, conflicts, params)
+    u, ok = g.best_response_dynamics(g.free(), list(range(g.n_players)), -1, max_passes)
+    return tuple(u), g.potential(u), ok
+
+
+def reference_stackelberg_n(speeds: list[float], conflicts: list[PairConflict],
+                            params: GameParams, ego_is_leader: bool, max_passes: int = 50
+                            ) -> tuple[tuple[int, ...], float, bool, list[float]]:
+    """The many-player hierarchy of :mod:`gt_plugin.game.nplayer`, literally.
+
+    A leader ego tries every one of its actions (exhaustively), lets the followers reach their
+    equilibrium by best-response dynamics (ties towards its own lower collision cost), and keeps
+    the first action of lowest cost. A follower ego's leaders best-respond in turn, each
+    anticipating the ego's reply. Returns (profile, ego cost, converged, and for a leader ego its
+    cost under each of its actions: the exhaustive search; [] for a follower ego).
+    """
+    g = _NGame(speeds, conflicts, params)
+    others = list(range(1, g.n_players))
+    free = g.free()
+    if ego_is_leader:
+        best_cost, best_u, ok_best = math.inf, list(free), True
+        costs = []
+        for a in range(len(g.acts)):
+            u = list(free)
+            u[0] = a
+            u, ok = g.best_response_dynamics(u, others, 0, max_passes)
+            c = g.cost(0, a, u)
+            costs.append(c)
+            if c < best_cost:
+                best_cost, best_u, ok_best = c, u, ok
+        return tuple(best_u), best_cost, ok_best, costs
+    u = list(free)
+    u[0] = g.ego_reply(u)
+    ok = False
+    for _ in range(max_passes):
+        changed = False
+        for i in others:
+            cur = u[i]
+            cur_cost = g.cost(i, cur, u)
+            pick, pick_cost, pick_reply = cur, cur_cost, u[0]
+            for a in range(len(g.acts)):
+                if a == cur:
+                    continue
+                trial = list(u)
+                trial[i] = a
+                trial[0] = g.ego_reply(trial)
+                c = g.cost(i, a, trial)
+                if c < pick_cost:
+                    pick, pick_cost, pick_reply = a, c, trial[0]
+            if pick != cur:
+                u[i], u[0] = pick, pick_reply
+                changed = True
+        if not changed:
+            ok = True
+            break
+    u[0] = g.ego_reply(u)
+    return tuple(u), g.cost(0, u[0], u), ok, []

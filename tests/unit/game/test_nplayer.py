@@ -8,8 +8,9 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.game import (GameParams, PairConflict, VehicleState, reference_player_cost_n,
-                            reference_potential_n, solve_nash, solve_nash_n, solve_stackelberg,
+from gt_plugin.game import (GameParams, PairConflict, VehicleState, reference_nash_n,
+                            reference_player_cost_n, reference_potential_n,
+                            reference_stackelberg_n, solve_nash, solve_nash_n, solve_stackelberg,
                             solve_stackelberg_n)
 
 SMALL = GameParams(actions_mps2=(-1.0, 0.0, 1.0))
@@ -64,21 +65,87 @@ def test_nash_n_returns_a_pure_equilibrium_found_by_exhaustive_search(game):
     assert best in equilibria
 
 
-@settings(max_examples=100)
-@given(games(), st.booleans())
-def test_stackelberg_n_levels_are_equilibria_of_their_own_game(game, ego_is_leader):
+@st.composite
+def small_params(draw) -> GameParams:
+    """Random but valid games with 2-4 actions (exhaustive search over 4 players stays cheap)."""
+    n = draw(st.integers(2, 4))
+    lo = draw(st.floats(-2.0, -0.25))
+    hi = draw(st.floats(0.25, 2.0))
+    return GameParams(theta_effort=draw(st.floats(0.05, 5.0)),
+                      theta_collision=draw(st.floats(0.5, 50.0)),
+                      beta=draw(st.floats(2.0, 40.0)), d_safe_m=draw(st.floats(0.1, 0.8)),
+                      v_desired_mps=draw(st.floats(0.2, 0.8)),
+                      actions_mps2=tuple(lo + (hi - lo) * k / (n - 1) for k in range(n)))
+
+
+def _profiles(n_act: int, n_players: int):
+    return itertools.product(range(n_act), repeat=n_players)
+
+
+def _no_better_deviation(i, speeds, conflicts, params, profile) -> bool:
+    """Player i cannot lower its literal cost by any other action (others fixed)."""
+    here = reference_player_cost_n(i, speeds, conflicts, params, list(profile))
+    for a in range(len(params.actions_mps2)):
+        dev = list(profile)
+        dev[i] = a
+        if reference_player_cost_n(i, speeds, conflicts, params, dev) < here - TOL * max(
+                1.0, abs(here)):
+            return False
+    return True
+
+
+@settings(max_examples=120)
+@given(games(), small_params())
+def test_nash_n_on_random_parameters_is_the_literal_dynamics_and_an_equilibrium(game, p):
     speeds, conflicts = game
-    sol = solve_stackelberg_n(speeds, conflicts, SMALL, ego_is_leader)
-    others = range(1, len(speeds))
-    if ego_is_leader:
-        # given the leader's action, the followers stand at an equilibrium of their game
-        assert sol.converged and _is_equilibrium(speeds, conflicts, sol.indices, others)
-        if len(speeds) > 2:  # the value is the leader's literal cost there
-            here = _cost(0, speeds, conflicts, sol.indices)
-            assert math.isclose(sol.value, here, rel_tol=TOL, abs_tol=TOL)
-    else:
-        # the follower ego best-responds to the leaders' actions
-        assert _is_equilibrium(speeds, conflicts, sol.indices, [0])
+    sol = solve_nash_n(speeds, conflicts, p)
+    ref, value, ok = reference_nash_n(speeds, conflicts, p)
+    assert sol.indices == ref and sol.converged == ok and sol.value == value
+    if ok:  # exhaustive: no player of the whole game gains by deviating alone
+        assert all(_no_better_deviation(i, speeds, conflicts, p, sol.indices)
+                   for i in range(len(speeds)))
+
+
+@settings(max_examples=120)
+@given(games(), small_params())
+def test_stackelberg_n_leader_ego_takes_its_best_action_of_all(game, p):
+    """The leader's choice against exhaustive search over its actions, the followers' reply to
+    each one reaching their equilibrium."""
+    speeds, conflicts = game
+    sol = solve_stackelberg_n(speeds, conflicts, p, True)
+    ref, cost, ok, costs = reference_stackelberg_n(speeds, conflicts, p, True)
+    assert sol.indices == ref and math.isclose(sol.value, cost, rel_tol=TOL, abs_tol=TOL)
+    # exhaustive over the leader's actions: none costs it less, with the followers' reply to it
+    assert sol.value <= min(costs) + TOL * max(1.0, abs(min(costs)))
+    assert sol.indices[0] == costs.index(min(costs))  # the first of the cheapest
+    if ok:  # given the leader's action the followers stand at an equilibrium of their game
+        assert all(_no_better_deviation(i, speeds, conflicts, p, sol.indices)
+                   for i in range(1, len(speeds)))
+
+
+@settings(max_examples=120)
+@given(games(), small_params())
+def test_stackelberg_n_follower_ego_replies_best_to_leaders_who_anticipate_it(game, p):
+    speeds, conflicts = game
+    sol = solve_stackelberg_n(speeds, conflicts, p, False)
+    ref, cost, ok, _ = reference_stackelberg_n(speeds, conflicts, p, False)
+    assert sol.indices == ref and math.isclose(sol.value, cost, rel_tol=TOL, abs_tol=TOL)
+    assert _no_better_deviation(0, speeds, conflicts, p, sol.indices)
+    if not ok:
+        return
+    n_act = len(p.actions_mps2)
+    # exhaustive over each leader's deviations, the ego replying best to each
+    for i in range(1, len(speeds)):
+        here = reference_player_cost_n(i, speeds, conflicts, p, list(sol.indices))
+        for a in range(n_act):
+            if a == sol.indices[i]:
+                continue
+            dev = list(sol.indices)
+            dev[i] = a
+            dev[0] = min(range(n_act), key=lambda b: (
+                reference_player_cost_n(0, speeds, conflicts, p, [b] + dev[1:]), b))
+            assert reference_player_cost_n(i, speeds, conflicts, p, dev) >= here - 1e-6 * max(
+                1.0, abs(here))
 
 
 @settings(max_examples=300)
