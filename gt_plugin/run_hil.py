@@ -147,10 +147,12 @@ def _print(run: HilRun, realtime: bool) -> None:
         faults = ", ".join(f"{k} {n}" for k, n in counts.items() if n) or "none"
         print(f"  {c.vehicle:14s} {c.controller:11s} {c.role:8s} {c.control_steps:6d} "
               f"{c.latency.mean_us / 1000:8.4f} {c.latency.max_us / 1000:8.4f}  {faults}")
-    if realtime:
-        j = run.jitter_us
-        print(f"  wake-up jitter: mean {j.mean_us:.0f} us, p95 {j.p95_us:.0f} us, "
-              f"max {j.max_us:.0f} us over {j.decisions} ticks")
+    if realtime and run.pacing is not None:
+        p = run.pacing
+        print(f"  pacing: {p.simulated_s:.3f} s simulated in {p.wall_s:.3f} s of wall time; "
+              f"{p.ticks} ticks, lateness min {p.lateness_min_us:.0f} us, median "
+              f"{p.lateness_median_us:.0f} us, p95 {p.lateness_p95_us:.0f} us, max "
+              f"{p.lateness_max_us:.0f} us")
 
 
 if __name__ == "__main__":

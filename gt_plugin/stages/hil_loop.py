@@ -59,11 +59,44 @@ class CarSummary:
 
 
 @dataclass(frozen=True)
+class Pacing:
+    """How a ``realtime`` run kept to its schedule: tick ``k`` of a car is due ``t_k`` seconds of
+    wall time after the loop started (its simulated time); its lateness is when it woke minus
+    that (never negative when the loop waits for the schedule; a free run would be early).
+
+    Attributes
+    ----------
+    ticks
+        Control ticks paced.
+    simulated_s, wall_s
+        Simulated span of the loop and the wall time it took [s].
+    lateness_min_us, lateness_median_us, lateness_p95_us, lateness_max_us
+        Tick lateness [us].
+    """
+
+    ticks: int
+    simulated_s: float
+    wall_s: float
+    lateness_min_us: float
+    lateness_median_us: float
+    lateness_p95_us: float
+    lateness_max_us: float
+
+
+def _pacing(lateness_us: list[float], simulated_s: float, wall_s: float) -> Pacing:
+    arr = np.asarray(lateness_us, dtype=float)
+    if arr.size == 0:
+        return Pacing(0, simulated_s, wall_s, math.nan, math.nan, math.nan, math.nan)
+    return Pacing(int(arr.size), simulated_s, wall_s, float(arr.min()), float(np.median(arr)),
+                  float(np.percentile(arr, 95)), float(arr.max()))
+
+
+@dataclass(frozen=True)
 class HilRun:
-    """What a run returns."""
+    """What a run returns: each car's summary, and for a ``realtime`` run its pacing."""
 
     cars: tuple[CarSummary, ...]
-    jitter_us: LatencySummary  # realtime only: tick wake-up lateness
+    pacing: Pacing | None = None
 
 
 @dataclass
@@ -174,7 +207,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
         car.driver.close()
         finished.append(_summary(car, latency_skip_s))
 
-    t_step = world.time_s()
+    t_step = t_begin = world.time_s()
     try:
         while True:
             t_step = world.time_s()
@@ -227,7 +260,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
                     pending.clear()
                     continue
                 if params.realtime:
-                    target = wall0 + t
+                    target = wall0 + (t - t_begin)
                     while (now := time.perf_counter()) < target:
                         time.sleep(min(target - now, 0.002))
                     jitter.append((time.perf_counter() - target) * 1e6)
@@ -244,8 +277,13 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
     finally:
         for vid in list(cars):
             close_car(vid)
+    if params.realtime:  # the span's last period lasts its time too
+        while (now := time.perf_counter()) < wall0 + (t_step - t_begin):
+            time.sleep(min(wall0 + (t_step - t_begin) - now, 0.002))
+    wall_s = time.perf_counter() - wall0
     cleanup(active, t_step)
-    return HilRun(tuple(finished), summarise_latency(jitter))
+    pacing = _pacing(jitter, t_step - t_begin, wall_s) if params.realtime else None
+    return HilRun(tuple(finished), pacing)
 
 
 def _rebuild_background(world: SumoWorld, vid: str, o: VehicleObservation,

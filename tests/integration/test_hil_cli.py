@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
+import re
 
 from tests.integration.helpers import ROOT, SHIPPED_CFG
 
@@ -22,13 +22,24 @@ def test_shipped_world_runs_with_qcars_and_writes_faults(tmp_path):
     assert faults.read_text().splitlines()[0] == "time_s,vehicle,kind,acted,detail"
 
 
-def test_realtime_paces_by_the_wall_clock_and_reports_jitter():
-    t0 = time.monotonic()
+_PACING = re.compile(r"pacing: ([0-9.]+) s simulated in ([0-9.]+) s of wall time; (\d+) ticks, "
+                     r"lateness min (-?\d+) us, median (-?\d+) us, p95 (-?\d+) us, max (-?\d+)")
+
+
+def test_realtime_keeps_every_tick_to_its_schedule():
+    """Against the schedule itself: no tick runs before its time (a free run is early: the
+    shipped 1.5 s take well under that), most run within a couple of milliseconds of it, and the
+    loop's wall time is its simulated time."""
     r = _run(str(SHIPPED_CFG), "--realtime", "--end", "1.5")
-    elapsed = time.monotonic() - t0
     assert r.returncode == 0, r.stderr
-    assert elapsed >= 1.4  # 1.5 s of simulated time took at least that long
-    assert "wake-up jitter" in r.stdout
+    m = _PACING.search(r.stdout)
+    assert m, r.stdout
+    sim, wall = float(m[1]), float(m[2])
+    ticks, low, median = int(m[3]), int(m[4]), int(m[5])
+    assert sim == 1.5 and ticks >= 2 * 100 * 1.4  # two cars at 100 Hz
+    assert low >= 0  # never early
+    assert median <= 2000  # on schedule, not late by whole sleeps
+    assert sim <= wall <= 1.25 * sim + 0.2
 
 
 def test_bad_input_is_one_line(tmp_path):
