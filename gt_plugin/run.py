@@ -19,7 +19,8 @@ from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
 from gt_plugin.outputs import RunOutputs, print_summary
 from gt_plugin.paramsets import ParamSetError, load_params
-from gt_plugin.specs import SpecError, scan_route_files
+from gt_plugin.control import GAME_CONTROLLER_NAMES, ROLE_NAMES, controller_kind
+from gt_plugin.specs import ShareAssignment, SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 
@@ -36,7 +37,9 @@ def _parser() -> argparse.ArgumentParser:
                     help="the .sumocfg file (default: the shipped demonstration)")
     ap.add_argument("--output", type=Path, help="append one row per game vehicle to this CSV")
     ap.add_argument("--trace", type=Path, help="write one row per vehicle per step to this CSV")
-    ap.add_argument("--seed", type=int, help="SUMO's random seed")
+    ap.add_argument("--seed", type=int,
+                    help="SUMO's random seed, and the draw of --share (default: the "
+                         "configuration's seed for SUMO, 0 for the draw)")
     ap.add_argument("--end", type=float, metavar="TIME_S",
                     help="stop at this simulation time [s]: a time on SUMO's clock, not a "
                          "duration (a configuration that begins at 25200 s runs 300 s with "
@@ -45,6 +48,15 @@ def _parser() -> argparse.ArgumentParser:
                     help="SUMO metres per controller metre (default 10: the QCar's 1/10 scale; "
                          "1 for real networks with --params full-scale)")
     add_params_and_policy(ap)
+    ap.add_argument("--share", type=float, metavar="S",
+                    help="make this share (0 < S <= 1) of the configuration's vehicles "
+                         "game-controlled (those whose files mark no gt.controller), drawn as "
+                         "python -m gt_plugin.traffic draws them: a hash of --seed and each id")
+    ap.add_argument("--controller", choices=GAME_CONTROLLER_NAMES,
+                    help="the --share vehicles' controller (default nash)")
+    ap.add_argument("--role", choices=ROLE_NAMES,
+                    help="the --share vehicles' role, for --controller stackelberg (default auto: "
+                         "from SUMO's right of way, per pair)")
     add_viewer(ap)
     return ap
 
@@ -66,6 +78,7 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(f"--end {args.end}: must be a finite number > 0")
     check_output_path(args.output, "--output")
     check_output_path(args.trace, "--trace")
+    assign = _assignment(args)
     try:
         pset = load_params(args.params)
         cfg = read_config(args.config if args.config is not None else shipped_demo())
@@ -90,7 +103,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         begin_t = world.time_s()
         try:
             end_t = run_loop(world, LoopOptions(scale=args.scale, params=pset, end_s=args.end,
-                                                policy=args.policy), outputs.listeners)
+                                                policy=args.policy, assign=assign),
+                             outputs.listeners)
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
     finally:
@@ -100,6 +114,24 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
     print_summary("gt-sumo", cfg.path, begin_t, end_t, outputs.fleet.summaries,
                   "distances and speeds in controller units: SUMO metres / --scale")
     return 0
+
+
+def _assignment(args: argparse.Namespace) -> ShareAssignment | None:
+    """``--share`` (with ``--controller`` and ``--role``) as the vehicles it marks."""
+    if args.share is None:
+        for flag, v in (("--controller", args.controller), ("--role", args.role)):
+            if v is not None:
+                raise UserError(f"{flag}: only with --share (vehicles whose files mark "
+                                "gt.controller keep their own)")
+        return None
+    if not (math.isfinite(args.share) and 0.0 < args.share <= 1.0):
+        raise UserError(f"--share {args.share:g}: must be in (0, 1]")
+    controller = args.controller or "nash"
+    takes_role = bool(controller_kind(controller).roles)
+    if args.role is not None and not takes_role:
+        raise UserError(f"--role: only for a controller that takes a role, not {controller}")
+    role = (args.role or "auto") if takes_role else None
+    return ShareAssignment(0 if args.seed is None else args.seed, args.share, controller, role)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ measures from the network for each pair. ``gt.actions_mps2`` is a comma-separate
 
 from __future__ import annotations
 
+import hashlib
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -21,7 +22,8 @@ from gt_plugin.control import (CONTROLLERS, POLICY_NAMES, Controller, Controller
 from gt_plugin.game import PARAM_FIELDS, GameParams
 from gt_plugin.paramsets import ParamSet
 
-__all__ = ["SpecError", "GameSpec", "parse_spec", "check_step", "scan_route_files"]
+__all__ = ["SpecError", "GameSpec", "parse_spec", "check_step", "scan_route_files", "selected",
+           "ShareAssignment"]
 
 _MEASURED = {"crossing_angle_rad"}
 _META = {"controller", "role", "policy"}
@@ -209,3 +211,54 @@ def _gt_params(el: ET.Element, allowed: set[str], who: str) -> dict[str, str]:
                 raise SpecError(f"{who}: unknown parameter key {key!r}")
             out[key] = p.get("value", "")
     return out
+
+
+def selected(seed: int, vehicle_id: str, share: float) -> bool:
+    """Whether a vehicle is game-controlled at this share: a hash of (seed, its id), not an RNG
+    stream, so it does not depend on the order vehicles depart in, and the same vehicles play at
+    one share whatever else runs."""
+    if share >= 1.0:
+        return True
+    h = hashlib.blake2b(f"{seed}:{vehicle_id}".encode(), digest_size=8).digest()
+    return int.from_bytes(h, "big") / 2.0 ** 64 < share
+
+
+@dataclass(frozen=True)
+class ShareAssignment:
+    """The ``gt.*`` keys of a share of a configuration's vehicles (those whose files mark none):
+    ``vehicle id -> {key: value}``, by :func:`selected`.
+
+    Attributes
+    ----------
+    seed
+        Seeds the draw.
+    share
+        The share of vehicles that play, in (0, 1].
+    controller
+        Their controller (a game controller of the registry).
+    role
+        Their role, for a controller that takes one.
+    """
+
+    seed: int
+    share: float
+    controller: str = "nash"
+    role: str | None = None
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.share <= 1.0):
+            raise SpecError(f"share {self.share!r}: must be in (0, 1]")
+        kind = controller_kind(self.controller, game_only=True)
+        if kind.roles and self.role not in kind.roles:
+            raise SpecError(f"role {self.role!r}: a {self.controller} fleet takes "
+                            f"{' or '.join(kind.roles)}")
+        if not kind.roles and self.role:
+            raise SpecError(f"role {self.role!r}: only for a controller that takes a role")
+
+    def __call__(self, vehicle_id: str) -> dict[str, str]:
+        if not selected(self.seed, vehicle_id, self.share):
+            return {}
+        keys = {"gt.controller": self.controller}
+        if self.role:
+            keys["gt.role"] = self.role
+        return keys

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 import math
 import os
 import sys
@@ -27,11 +26,11 @@ from pathlib import Path
 from typing import IO, Sequence
 
 from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
-from gt_plugin.control import POLICY_NAMES, ROLE_NAMES
+from gt_plugin.control import GAME_CONTROLLER_NAMES, POLICY_NAMES, ROLE_NAMES, controller_kind
 from gt_plugin.jobs import Progress, Row, run_dask, run_local, write_in_order
 from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
-from gt_plugin.specs import SpecError
+from gt_plugin.specs import ShareAssignment, SpecError, selected
 from gt_plugin.sumo.config import SumoConfigError, read_config
 
 __all__ = ["TRAFFIC_COLUMNS", "TrafficTask", "selected", "run_task", "main"]
@@ -42,16 +41,6 @@ TRAFFIC_COLUMNS = ("network", "share", "seed", "model", "controller", "role", "p
                    "standing_last_60s", "game_vehicles", "max_game_standstill_s",
                    "decision_us_per_vehicle_step", "wall_s", "error")
 GRIDLOCK_WINDOW_S = 60.0
-GAME = ("nash", "stackelberg")
-
-
-def selected(seed: int, vehicle_id: str, share: float) -> bool:
-    """Whether a vehicle is game-controlled at this share (a hash of seed and id, not an RNG
-    stream, so it does not depend on the order vehicles depart in)."""
-    if share >= 1.0:
-        return True
-    h = hashlib.blake2b(f"{seed}:{vehicle_id}".encode(), digest_size=8).digest()
-    return int.from_bytes(h, "big") / 2.0 ** 64 < share
 
 
 @dataclass(frozen=True)
@@ -169,7 +158,7 @@ def _ids(task: TrafficTask) -> Row:
     return {"network": Path(task.config).stem, "share": _fmt(task.share) if game else "",
             "seed": str(task.seed), "model": "game" if game else "sumo",
             "controller": task.controller if game else "", "role":
-            task.role if game and task.controller == "stackelberg" else "",
+            task.role if game and controller_kind(task.controller).roles else "",
             "policy": task.policy if game else "", "params": task.params if game else ""}
 
 
@@ -200,15 +189,9 @@ def _run(task: TrafficTask) -> Row:
                     m.speeds(t, world.speeds() if t >= window else
                              dict.fromkeys(world.vehicle_ids(), 0.0))
             else:
-                share = task.share
-                role = task.role if task.controller == "stackelberg" else ""
-
-                def assign(vid: str) -> dict[str, str]:
-                    if not selected(task.seed, vid, share):
-                        return {}
-                    return {"gt.controller": task.controller, **({"gt.role": role} if role
-                                                                 else {})}
-
+                assign = ShareAssignment(task.seed, task.share, task.controller,
+                                         task.role if controller_kind(task.controller).roles
+                                         else None)
                 run_loop(world, LoopOptions(scale=task.scale, params=pset, end_s=end,
                                             policy=task.policy, assign=assign), [m])
             sim = world.time_s() - begin
@@ -242,7 +225,7 @@ def _parser() -> argparse.ArgumentParser:
                                               "the game's dt, 0.1 s)")
     ap.add_argument("--share", required=True,
                     help="share(s) of game vehicles, comma-separated, each in (0, 1]")
-    ap.add_argument("--controller", choices=GAME, default="nash",
+    ap.add_argument("--controller", choices=GAME_CONTROLLER_NAMES, default="nash",
                     help="the game vehicles' controller (default nash)")
     ap.add_argument("--role", choices=ROLE_NAMES, default="auto",
                     help="a stackelberg fleet's role: auto (from SUMO's right of way, per pair; "
