@@ -14,7 +14,7 @@ further one is held to the paper's pairwise game, the most cautious action winni
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple, Protocol, Sequence
 
 from gt_plugin.game import (GameParams, PairConflict, VehicleState, free_action, nash_action,
@@ -75,10 +75,32 @@ MAX_PLAYERS = 8  # the ego and its seven nearest partners play one game; further
 
 
 class Controller(Protocol):
-    """A per-vehicle decision rule."""
+    """A per-vehicle decision rule.
+
+    Attributes
+    ----------
+    name
+        Its name in the registry.
+    is_game
+        A game player (decides from the others' states) rather than a scripted obstacle.
+    params
+        Its game parameters (None for a scripted obstacle).
+    role
+        Its Stackelberg role (``leader``, ``follower``, ``auto``), '' for none.
+    """
 
     name: str
     is_game: bool
+
+    @property
+    def params(self) -> GameParams | None: ...
+
+    @property
+    def role(self) -> str: ...
+
+    def with_params(self, params: GameParams) -> "Controller":
+        """The same controller with other parameters (e.g. the world's desired speed)."""
+        ...
 
     def decide(self, me: VehicleState, partners: Sequence[Partner],
                mutual: Sequence[Mutual] = (), ego_id: str = "") -> float:
@@ -98,6 +120,13 @@ class _Game:
     # so its kernel scalars are built once (compare=False: a cache, not the controller's identity)
     _by_pair: dict[tuple[float, float | None], GameParams] = field(
         default_factory=dict, init=False, compare=False, repr=False)
+
+    @property
+    def role(self) -> str:
+        return ""
+
+    def with_params(self, params: GameParams) -> "_Game":
+        return replace(self, params=params)
 
     def params_at(self, angle_rad: float, d_safe_m: float | None = None) -> GameParams:
         """The game's parameters for a pair's crossing angle (and safety distance)."""
@@ -213,8 +242,18 @@ class StackelbergController(_Game):
         return solve_stackelberg_n(speeds, conflicts, self.params, leads).ego_accel_mps2
 
 
+class _Scripted:
+    """What the scripted obstacles share: no game parameters, no role."""
+
+    params: GameParams | None = None
+    role: str = ""
+
+    def with_params(self, params: GameParams) -> "_Scripted":
+        return self  # it plays no game: nothing to change
+
+
 @dataclass(frozen=True)
-class ConstantSpeed:
+class ConstantSpeed(_Scripted):
     """A non-cooperative obstacle that holds its initial speed and ignores everyone."""
 
     name: str = "constant_speed"
@@ -226,7 +265,7 @@ class ConstantSpeed:
 
 
 @dataclass(frozen=True)
-class FastThenBrake:
+class FastThenBrake(_Scripted):
     """A non-cooperative obstacle: cruise at its initial speed, then brake once close.
 
     Attributes

@@ -9,19 +9,20 @@ them at run time.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from types import MappingProxyType
 from typing import Callable, Mapping
 
 from gt_plugin.control.controllers import (ConstantSpeed, Controller, FastThenBrake,
                                            NashController, StackelbergController)
-from gt_plugin.control.safe import SafePolicy
-from gt_plugin.control.policy import PaperPolicy, PolicyOptions, VehiclePolicy
+from gt_plugin.control.policy import Policy, PolicyOptions, Rule, paper_rules
+from gt_plugin.control.safe import SafeOptions, safe_rules
 from gt_plugin.game import GameParams
 
 __all__ = ["ControllerConfig", "ControllerKind", "CONTROLLERS", "CONTROLLER_NAMES",
            "GAME_CONTROLLER_NAMES", "ROLE_NAMES", "UnknownControllerError", "controller_kind",
-           "build_controller", "POLICIES", "POLICY_NAMES", "UnknownPolicyError", "make_policy"]
+           "build_controller", "PolicyKind", "POLICIES", "POLICY_NAMES", "UnknownPolicyError",
+           "policy_kind", "make_policy"]
 
 ROLE_NAMES = ("leader", "follower", "auto")
 
@@ -133,23 +134,77 @@ class UnknownPolicyError(KeyError):
         return str(self.args[0]) if self.args else ""
 
 
-POLICIES: Mapping[str, Callable[[Controller, PolicyOptions], VehiclePolicy]] = MappingProxyType({
-    "paper": PaperPolicy,  # the paper's algorithm, the default
-    "safe": SafePolicy,    # plus deadlock breaking (gt_plugin.control.safe)
-})
+@dataclass(frozen=True)
+class PolicyKind:
+    """One policy of the table.
+
+    Attributes
+    ----------
+    name
+        Its name (``--policy``, ``gt.policy``).
+    options
+        Its options type (a frozen dataclass; every caller may pass one, the defaults otherwise).
+    rules
+        Its chain of rules for one vehicle: ``(controller, options, name) -> rules``.
+    uses_estimates
+        It reads the view's uncertainty and the drivetrain's braking response (a stage measures
+        them only for a policy that does).
+    summary
+        One line for help texts.
+    """
+
+    name: str
+    options: type[PolicyOptions]
+    rules: Callable[[Controller, PolicyOptions, str], list[Rule]]
+    uses_estimates: bool
+    summary: str
+
+
+POLICIES: Mapping[str, PolicyKind] = MappingProxyType({k.name: k for k in (
+    PolicyKind("paper", PolicyOptions, lambda c, o, n: paper_rules(c, o), False,
+               "the paper's algorithm (the default)"),
+    PolicyKind("safe", SafeOptions, lambda c, o, n: safe_rules(c, o, n), True,  # type: ignore
+               "robust to estimation error, deadlock breaking, SUMO's right of way, a safety "
+               "filter"),
+)})
 POLICY_NAMES: tuple[str, ...] = tuple(POLICIES)
 
 
-def make_policy(name: str, controller: Controller,
-                options: PolicyOptions = PolicyOptions()) -> VehiclePolicy:
-    """A fresh policy ``name`` for one vehicle driving with ``controller``.
+def policy_kind(name: str) -> PolicyKind:
+    """The table entry for ``name``.
 
     Raises
     ------
     UnknownPolicyError
         Naming the known policies.
     """
-    make = POLICIES.get(name)
-    if make is None:
+    kind = POLICIES.get(name)
+    if kind is None:
         raise UnknownPolicyError(f"policy {name!r} is not one of {', '.join(POLICY_NAMES)}")
-    return make(controller, options)
+    return kind
+
+
+def make_policy(name: str, controller: Controller,
+                options: PolicyOptions | None = None) -> Policy:
+    """A fresh policy ``name`` for one vehicle driving with ``controller``.
+
+    ``options``: the policy's own options type (:attr:`PolicyKind.options`), or a plain
+    :class:`PolicyOptions` whose fields it takes over; None: the policy's defaults.
+
+    Raises
+    ------
+    UnknownPolicyError
+        Naming the known policies.
+    TypeError
+        Options of another policy's type.
+    """
+    kind = policy_kind(name)
+    if options is None:
+        options = kind.options()
+    elif not isinstance(options, kind.options):
+        if type(options) is not PolicyOptions:
+            raise TypeError(f"policy {name!r} takes {kind.options.__name__}, not "
+                            f"{type(options).__name__}")
+        options = kind.options(**{f.name: getattr(options, f.name)
+                                  for f in fields(PolicyOptions)})
+    return Policy(name, tuple(kind.rules(controller, options, name)))

@@ -1,7 +1,8 @@
 """The ``safe`` policy: the paper's game, made safe under estimation error and live in traffic.
 
 Every vehicle applies it alone, from what it observes; nothing is exchanged but the states the
-paper policy already uses. On top of the paper policy, in this order:
+paper policy already uses. It is the paper's rules (:func:`gt_plugin.control.policy.paper_rules`)
+with these inserted (:func:`safe_rules`), in this order:
 
 **Uncertainty-aware game.** The other vehicle's reported state is predicted forward by its latency
 (``EgoView.uncertainty.latency_s``), and each pair's safety distance is inflated by both position
@@ -66,18 +67,28 @@ over the link: the states the paper's cars send, and, once, each car's role and 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from gt_plugin.control.controllers import Controller
-from gt_plugin.control.policy import (REST_SPEED_MPS, Decision, EgoView, Encounter, PaperPolicy,
-                                      PolicyOptions, cleared, signal_separates)
-from gt_plugin.control.safety import (SafetyOptions, filter_command, standing_in_the_way,
-                                      zone_cleared)
+from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
+from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
+                                      Rule, SelectPartners, WithinReach, paper_rules)
+from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
+                                      standing_in_the_way, zone_cleared)
+from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
+                                     signal_separates)
+from gt_plugin.game import GameParams
 
-__all__ = ["LivenessOptions", "SafePolicy", "COMFORT_DECEL_MPS2", "HEADWAY_S"]
+__all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "WorldYields",
+           "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory", "KeepClear",
+           "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
+           "WORLD_YIELDS", "STANDING"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
+
+WORLD_YIELDS = "world yields"  # a candidate's status: a driver of the world that will give way
+STANDING = "standing"  # ... a deadlock member that stands and yields by the shared rule
 
 
 @dataclass(frozen=True)
@@ -100,186 +111,257 @@ class LivenessOptions:
             raise ValueError(f"wait_s must be a finite number > 0, got {self.wait_s!r}")
 
 
-class SafePolicy(PaperPolicy):
-    """The paper policy with the rules of the module docstring on top."""
+@dataclass(frozen=True)
+class SafeOptions(PolicyOptions):
+    """The safe policy's options: the paper's, the deadlock rule's and the safety filter's."""
 
-    name = "safe"
+    liveness: LivenessOptions = LivenessOptions()
+    safety: SafetyOptions = SafetyOptions()
 
-    def __init__(self, controller: Controller, options: PolicyOptions = PolicyOptions(),
-                 liveness: LivenessOptions = LivenessOptions(),
-                 safety: SafetyOptions | None = None) -> None:
-        super().__init__(controller, options)
-        self.liveness = liveness
-        self.safety = safety if safety is not None else SafetyOptions()
-        self._skipped: frozenset[str] = frozenset()
-        self._me_still_since = math.nan
-        self._still_since: dict[str, float] = {}
-        self._group: dict[str, tuple[bool, bool, bool, str]] = {}  # member -> place in the order
-        self._me_key: tuple[bool, bool, bool, str] | None = None
-        self._going = False
-        self._yield_since = math.nan
-        self._first_over: set[str] = set()  # partners that keep out of its way, by the rule
 
-    def decide(self, view: EgoView) -> Decision:
-        self._skipped = frozenset()
-        if self._first_over:  # a partner out of sight, or cleared, starts anew
-            seen = {e.other_id for e in view.encounters if e.known and not cleared(view, e)}
-            self._first_over &= seen
-        d = _give_way(view, _keep_clear(view, self._decide(view)))
-        return self._filter(view, d)
+def world_yields(view: EgoView, e: Encounter) -> bool:
+    """A driver of the world that must give way to the ego (its link minor, the ego's major, not
+    yet in the junction) and can still stop comfortably before the conflict: it will."""
+    if not e.other_keeps_rules or e.other_inside or not e.ego_major or e.other_major:
+        return False
+    front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
+    return front > stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2) + 1.0
 
-    def game_encounter(self, view: EgoView, e: Encounter) -> Encounter:
-        """Where the other may be now: its report moved on by the report's age."""
+
+@dataclass(frozen=True)
+class WorldYields:
+    """A world driver that will give way to the ego (:func:`world_yields`) is no partner."""
+
+    name: str = "the world yields"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        for c in draft.candidates:
+            if c.status == PARTNER and world_yields(view, c.seen):
+                c.status = WORLD_YIELDS
+
+
+@dataclass(frozen=True)
+class PredictReports:
+    """The game plays against where the other may be now: its report moved on by its age."""
+
+    name: str = "predict reports"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
         lat = view.uncertainty.latency_s
-        if lat <= 0 or not e.known:
-            return e
-        return e._replace(other_distance_m=e.other_distance_m - e.other_speed_mps * lat)
+        if lat <= 0:
+            return
+        for c in draft.candidates:
+            if c.status == PARTNER:
+                e = c.seen
+                c.game = e._replace(other_distance_m=e.other_distance_m - e.other_speed_mps * lat)
 
-    def _d_safe(self, view: EgoView, e: Encounter) -> float | None:
-        d = super()._d_safe(view, e)
+
+@dataclass(frozen=True)
+class InflateSafety:
+    """Each pair's safety distance grows by both position error bounds."""
+
+    params: GameParams
+    name: str = "inflate safety"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
         unc = view.uncertainty
         grow = (unc.own_position_m + unc.other_position_m) / view.scale
-        if grow <= 0 or self._params is None:
-            return d
-        return round((self._params.d_safe_m if d is None else d) + grow, 9)
+        if grow <= 0:
+            return
+        for c in draft.candidates:
+            if c.status == PARTNER:
+                base = self.params.d_safe_m if c.d_safe_m is None else c.d_safe_m
+                c.d_safe_m = round(base + grow, RESOLUTION_DIGITS)
 
-    def _defers_to_me(self, view: EgoView, e: Encounter, a_mps2: float, b_mps2: float) -> bool:
-        """A partner that keeps out of the ego's way by its own filter: one that runs this
-        policy and, by a rule both apply to the same reported states, comes second.
 
-        The rule: a hierarchy if the pair has one (a leader and a follower; two ``auto``
-        vehicles, by the ``auto`` rule), else the one clearly nearer its conflict point, while
-        the other can still stop before its zone; once first, the ego stays first while it is
-        the nearer of the two (module docstring)."""
-        if not (e.other_is_game and e.other_policy == self.name):
-            return False
-        mine, theirs = getattr(self.controller, "role", ""), e.other_role
-        if {mine, theirs} == {"leader", "follower"}:
-            return mine == "leader"
-        if mine == theirs == "auto":
-            return _ego_leads_auto(view, e)
-        i = e.other_id
-        if i in self._first_over:  # once first, it stays first while it is the nearer
-            if e.ego_distance_m < e.other_distance_m:
-                return True
-            self._first_over.discard(i)
-        if _clearly_first(view, e, a_mps2, b_mps2, self._params.dt_s if self._params else 0.0,
-                          self.safety):
-            self._first_over.add(i)
-            return True
-        return False
+@dataclass
+class DeadlockMemory:
+    """What the deadlock rule remembers between decisions.
 
-    def _filter(self, view: EgoView, d: Decision) -> Decision:
-        """The safety filter against every vehicle still in the way (module docstring)."""
-        p = self._params
-        if p is None or not view.encounters:
-            return d
-        k = view.scale
-        acts = p.actions_mps2
-        a_max = min(view.max_accel_mps2, max(acts[-1], 0.0) * k)
-        b_max = min(view.max_decel_mps2, max(-acts[0], 0.0) * k)
-        if a_max <= 0 or b_max <= 0:
-            return d
-        # members standing by the deadlock rule are guarded as what they are: standing still
-        guard = [e for e in view.encounters
-                 if e.known and not zone_cleared(view, e)
-                 and (e.other_id in self._skipped or (
-                     not self.ignores(view, e) and not signal_separates(e)
-                     and not self._defers_to_me(view, e, a_max, b_max)))]
-        if not guard:
-            return d
-        accel, changed = filter_command(view, d.accel_mps2, [a * k for a in acts], p.dt_s, guard,
-                                        a_max, b_max, self.safety, self._skipped)
-        return d._replace(accel_mps2=accel, note="filter") if changed else d
+    Attributes
+    ----------
+    me_still_since
+        Since when the ego stands still in a game [s] (NaN: it moves).
+    still_since
+        Since when each partner stands still [s].
+    group
+        The deadlock group: member -> its place in the order (module docstring).
+    me_key
+        The ego's own place in that order.
+    going
+        It goes in turn (until it has cleared the group).
+    yield_since
+        Since when it yields to a higher member that has not moved [s].
+    """
 
-    def ignores(self, view: EgoView, e: Encounter) -> bool:
-        """A driver of the world that must give way to the ego and still can: it will."""
-        if not e.other_keeps_rules or e.other_inside or not e.ego_major or e.other_major:
-            return False
-        front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
-        v = e.other_speed_mps
-        return front > v * v / (2 * COMFORT_DECEL_MPS2) + 1.0
+    me_still_since: float = math.nan
+    still_since: dict[str, float] = field(default_factory=dict)
+    group: dict[str, tuple[bool, bool, bool, str]] = field(default_factory=dict)
+    me_key: tuple[bool, bool, bool, str] | None = None
+    going: bool = False
+    yield_since: float = math.nan
 
-    def _decide(self, view: EgoView) -> Decision:
+    def reset(self) -> None:
+        """The group is over (the standstills of the partners are kept)."""
+        self.me_still_since = math.nan
+        self.group.clear()
+        self.me_key = None
+        self.going = False
+        self.yield_since = math.nan
+
+
+def _gone(view: EgoView, e: Encounter | None) -> bool:
+    """A group member the ego no longer has to wait for: out of its view, or cleared."""
+    return e is None or (e.known and cleared(view, e))
+
+
+@dataclass(frozen=True)
+class BreakDeadlocks:
+    """Mutual yielding that lasts ``wait_s`` makes a deadlock group, served in a fixed order
+    (module docstring): a member below a higher one still there yields (``note = "yield"``); the
+    highest goes without the members that stand (``note = "priority"``; they become
+    :data:`STANDING`, which the safety filter guards as standing still)."""
+
+    options: LivenessOptions = LivenessOptions()
+    memory: DeadlockMemory = field(default_factory=DeadlockMemory)
+    name: str = "break deadlocks"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
         t = view.time_s
         if not math.isfinite(t):
-            return super().decide(view)
-        if not view.encounters and not self._group and view.diverging_gap_m == math.inf:
-            self._reset()
-            self._still_since.clear()
-            return self.free(view)
-        partners, held, nearest = self.partners(view)
-        in_game = {p.vehicle_id for p in partners}  # what the paper's rules make it play with
-        by_id = {e.other_id: e for e in view.encounters if e.other_id in in_game}
+            return  # no clock: nothing to time a standstill by
+        mem = self.memory
+        if not view.encounters and not mem.group and view.diverging_gap_m == math.inf:
+            mem.reset()
+            mem.still_since.clear()
+            return
+        by_id = {c.seen.other_id: c.seen for c in draft.candidates if c.status == PARTNER}
         self._observe(view, t, by_id)
-        if not self._group:
-            return self.play(view, partners, held, nearest)
-        waiting = {i for i, key in self._group.items()
-                   if key < self._me_key and not _gone(view, by_id.get(i))}  # type: ignore
+        if not mem.group:
+            return
+        assert mem.me_key is not None
+        waiting = {i for i, key in mem.group.items()
+                   if key < mem.me_key and not _gone(view, by_id.get(i))}
         if waiting:
             moving = any(by_id[i].known and by_id[i].other_speed_mps >= REST_SPEED_MPS
                          for i in waiting if i in by_id)
-            if moving or not math.isfinite(self._yield_since):
-                self._yield_since = t  # it is on its way: keep waiting for it
-            if t - self._yield_since < self.liveness.wait_s - 1e-9:
-                return self.play(view, partners, True, nearest, note="yield")
+            if moving or not math.isfinite(mem.yield_since):
+                mem.yield_since = t  # it is on its way: keep waiting for it
+            if t - mem.yield_since < self.options.wait_s - 1e-9:
+                draft.held = True
+                draft.note = "yield"
+                return
             # they have not moved while it waited: held up by something it cannot see
-        self._going = True
-        below = frozenset(i for i in self._group if i in by_id and by_id[i].known
-                          and by_id[i].other_speed_mps < REST_SPEED_MPS)
-        self._skipped = below  # they stand and yield by the shared rule: not guarded against
-        partners, held, nearest = self.partners(view, skip=below)
-        return self.play(view, partners, held, nearest, note="priority")
+        mem.going = True
+        below = {i for i in mem.group if i in by_id and by_id[i].known
+                 and by_id[i].other_speed_mps < REST_SPEED_MPS}
+        for c in draft.candidates:
+            if c.status == PARTNER and c.seen.other_id in below:
+                c.status = STANDING  # it stands and yields by the shared rule
+        draft.note = "priority"
 
     def _observe(self, view: EgoView, t: float, by_id: dict[str, Encounter]) -> None:
         """Standstills in a game: the ego's while it has partners, each partner's while it plays.
 
         Waiting at a red light, or behind a vehicle no game is about, is not a deadlock."""
-        wait = self.liveness.wait_s - 1e-9
+        mem = self.memory
+        wait = self.options.wait_s - 1e-9
         still = view.speed_mps < REST_SPEED_MPS and bool(by_id)
-        if still and not math.isfinite(self._me_still_since):
-            self._me_still_since = t
+        if still and not math.isfinite(mem.me_still_since):
+            mem.me_still_since = t
         for i, e in by_id.items():
             if e.known and e.other_speed_mps < REST_SPEED_MPS:
-                self._still_since.setdefault(i, t)
+                mem.still_since.setdefault(i, t)
             else:
-                self._still_since.pop(i, None)
-        for i in [i for i in self._still_since if i not in by_id]:
-            del self._still_since[i]  # out of the game: its standstill must be seen anew
-        if self._going:
+                mem.still_since.pop(i, None)
+        for i in [i for i in mem.still_since if i not in by_id]:
+            del mem.still_since[i]  # out of the game: its standstill must be seen anew
+        if mem.going:
             # it goes in turn: its group lasts until it has cleared them all
-            if all(_gone(view, by_id.get(i)) for i in self._group):
-                self._reset()
+            if all(_gone(view, by_id.get(i)) for i in mem.group):
+                mem.reset()
             return
         if not still:
-            if view.speed_mps >= REST_SPEED_MPS or not self._group:
-                self._reset()
+            if view.speed_mps >= REST_SPEED_MPS or not mem.group:
+                mem.reset()
             return
-        if t - self._me_still_since < wait:
+        if t - mem.me_still_since < wait:
             return
-        for i, since in self._still_since.items():
-            if i not in self._group and t - since >= wait:
+        for i, since in mem.still_since.items():
+            if i not in mem.group and t - since >= wait:
                 e = by_id[i]
                 # "inside": in the junction, or standing in the other's way (its footprint may
                 # be across the other's band): it must clear first, as in SUMO
                 # (the filter's own test, and its mirror for the ego)
-                mirror = Encounter(view.vehicle_id, e.other_distance_m, e.ego_distance_m, 0.0,
-                                   e.crossing_angle_rad, view.length_m, view.width_m,
-                                   other_inside=e.ego_inside)
                 other_in = e.other_inside or standing_in_the_way(view, e)
-                me_in = e.ego_inside or standing_in_the_way(
-                    view._replace(length_m=e.other_length_m, width_m=e.other_width_m), mirror)
-                self._group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
+                me_in = e.ego_inside or in_the_others_way(view, e)
+                mem.group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
                 mine = (not me_in, False, not bool(e.ego_major), view.vehicle_id)
-                if self._me_key is None or mine < self._me_key:
-                    self._me_key = mine
+                if mem.me_key is None or mine < mem.me_key:
+                    mem.me_key = mine
 
-    def _reset(self) -> None:
-        self._me_still_since = math.nan
-        self._group.clear()
-        self._me_key = None
-        self._going = False
-        self._yield_since = math.nan
+
+@dataclass(frozen=True)
+class KeepClear:
+    """SUMO's own drivers do not enter a junction they cannot leave: stop before a junction whose
+    exit has no room for the vehicle, while it still can (``note = "keep clear"``)."""
+
+    name: str = "keep clear"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        if not (view.exit_room_m < view.length_m and 0 < view.junction_ahead_m < math.inf):
+            return
+        front = view.junction_ahead_m - view.length_m / 2  # its front to the junction's start
+        stop = stop_accel_mps2(view.speed_mps, front - 0.5)
+        if stop < -view.max_decel_mps2 and front > 0.5:
+            return  # too late to stop before it: go through
+        cap = max(stop, -view.max_decel_mps2)
+        if cap >= draft.accel_mps2:
+            return
+        draft.accel_mps2 = cap
+        draft.note = "keep clear"
+
+
+def _stop_within(view: EgoView, front_m: float) -> float | None:
+    """The acceleration that stops the ego within ``front_m`` of its front (less half a metre), or
+    None if it cannot any more (it would need more than its decel)."""
+    room = front_m - 0.5
+    a = stop_accel_mps2(view.speed_mps, room)
+    if room <= 0:
+        return None if view.speed_mps > 0.5 else max(a, -view.max_decel_mps2)
+    return None if a < -view.max_decel_mps2 else a
+
+
+@dataclass(frozen=True)
+class GiveWay:
+    """A world driver with right of way (its link major and the ego's minor, or inside the
+    junction while the ego is not) will not stop for the ego: while it would reach the conflict
+    before the ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict
+    if it still can (``note = "give way"``)."""
+
+    name: str = "give way"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        cap = math.inf
+        a_max = min(view.max_accel_mps2, 10.0 * view.scale)
+        for e in view.encounters:
+            if not (e.known and e.other_keeps_rules) or e.ego_inside or cleared(view, e):
+                continue
+            if not ((e.other_major and not e.ego_major) or (e.other_inside and not e.ego_inside)):
+                continue
+            clear_me = (view.length_m + e.other_width_m) / 2
+            clear_other = (e.other_length_m + view.width_m) / 2
+            t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
+            t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max)
+            if t_other >= t_me + HEADWAY_S:
+                continue  # a gap it accepts
+            stop = _stop_within(view, e.ego_distance_m - clear_me - view.length_m / 2)
+            if stop is not None:
+                cap = min(cap, stop)
+        if cap >= draft.accel_mps2:
+            return
+        draft.accel_mps2 = max(cap, -view.max_decel_mps2)
+        draft.note = "give way"
 
 
 def _ego_leads_auto(view: EgoView, e: Encounter) -> bool:
@@ -308,68 +390,107 @@ def _clearly_first(view: EgoView, e: Encounter, a_mps2: float, b_mps2: float, dt
     to_entry = e.other_distance_m - unc.other_position_m - drift - clear_o
     v1 = v_o + a_mps2 * (unc.latency_s + dt_s)  # the fastest it may be after this step
     b = min(b_mps2, view.brake_decel_mps2)  # a partner of the same kind brakes as the ego does
-    stop = v1 * (dt_s + view.brake_delay_s) + v1 * v1 / (2 * b)
+    stop = stopping_distance_m(v1, b, dt_s + view.brake_delay_s)
     return to_entry - stop >= options.clearance_m
 
 
-def _gone(view: EgoView, e: Encounter | None) -> bool:
-    """A group member the ego no longer has to wait for: out of its view, or cleared."""
-    return e is None or (e.known and cleared(view, e))
+@dataclass
+class FirstMemory:
+    """The safety filter's memory: partners that keep out of the ego's way by the one-guard rule
+    (once first, the ego stays first while it is the nearer of the two)."""
+
+    first_over: set[str] = field(default_factory=set)
 
 
-def _keep_clear(view: EgoView, d: Decision) -> Decision:
-    """Stop before a junction whose exit has no room for the vehicle, while it still can."""
-    if not (view.exit_room_m < view.length_m and 0 < view.junction_ahead_m < math.inf):
-        return d
-    front = view.junction_ahead_m - view.length_m / 2  # its front to the junction's start
-    v = view.speed_mps
-    if front <= 0.5:
-        stop = 0.0 if v <= 0 else -view.max_decel_mps2
-    else:
-        stop = -v * v / (2 * (front - 0.5))
-    if stop < -view.max_decel_mps2 and front > 0.5:
-        return d  # too late to stop before it: go through
-    if stop >= d.accel_mps2:
-        return d
-    return d._replace(accel_mps2=max(stop, -view.max_decel_mps2), note="keep clear")
+@dataclass(frozen=True)
+class SafetyFilter:
+    """The safety filter (:mod:`gt_plugin.control.safety`) against every vehicle still in its
+    way, but for those that keep out of its way by the shared one-guard rule (module docstring);
+    ``note = "filter"`` where it changes the command.
+
+    The vehicles it guards against are its own set, wider than the game's partners: every known
+    encounter whose zone is not cleared (out of the game's reach included), but for a world
+    driver that will give way (:func:`world_yields`), a pair a red light keeps apart, and a
+    partner that defers to the ego; deadlock members standing by the shared rule
+    (:data:`STANDING`) are guarded as standing still."""
+
+    params: GameParams
+    role: str
+    policy_name: str
+    options: SafetyOptions = SafetyOptions()
+    memory: FirstMemory = field(default_factory=FirstMemory)
+    name: str = "safety filter"
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        first = self.memory.first_over
+        if first:  # a partner out of sight, or cleared, starts anew
+            seen = {e.other_id for e in view.encounters if e.known and not cleared(view, e)}
+            first &= seen
+        p = self.params
+        if not view.encounters:
+            return
+        k = view.scale
+        acts = p.actions_mps2
+        a_max = min(view.max_accel_mps2, max(acts[-1], 0.0) * k)
+        b_max = min(view.max_decel_mps2, max(-acts[0], 0.0) * k)
+        if a_max <= 0 or b_max <= 0:
+            return
+        static = frozenset(c.seen.other_id for c in draft.candidates if c.status == STANDING)
+        guard = []
+        for e in view.encounters:
+            if not e.known or zone_cleared(view, e):
+                continue
+            if e.other_id not in static and (world_yields(view, e) or signal_separates(e)
+                                             or self._defers_to_me(view, e, a_max, b_max)):
+                continue
+            guard.append(e)
+        if not guard:
+            return
+        accel, changed = filter_command(view, draft.accel_mps2, [a * k for a in acts], p.dt_s,
+                                        guard, a_max, b_max, self.options, static)
+        if changed:
+            draft.accel_mps2 = accel
+            draft.note = "filter"
+
+    def _defers_to_me(self, view: EgoView, e: Encounter, a_mps2: float, b_mps2: float) -> bool:
+        """A partner that keeps out of the ego's way by its own filter: one that runs this
+        policy and, by a rule both apply to the same reported states, comes second.
+
+        The rule: a hierarchy if the pair has one (a leader and a follower; two ``auto``
+        vehicles, by the ``auto`` rule), else the one clearly nearer its conflict point, while
+        the other can still stop before its zone; once first, the ego stays first while it is
+        the nearer of the two (module docstring)."""
+        if not (e.other_is_game and e.other_policy == self.policy_name):
+            return False
+        mine, theirs = self.role, e.other_role
+        if {mine, theirs} == {"leader", "follower"}:
+            return mine == "leader"
+        if mine == theirs == "auto":
+            return _ego_leads_auto(view, e)
+        first = self.memory.first_over
+        i = e.other_id
+        if i in first:  # once first, it stays first while it is the nearer
+            if e.ego_distance_m < e.other_distance_m:
+                return True
+            first.discard(i)
+        if _clearly_first(view, e, a_mps2, b_mps2, self.params.dt_s, self.options):
+            first.add(i)
+            return True
+        return False
 
 
-def _stop_within(view: EgoView, front_m: float) -> float | None:
-    """The acceleration that stops the ego within ``front_m`` of its front, or None if it cannot
-    any more (it would need more than its decel)."""
-    v = view.speed_mps
-    if front_m <= 0.5:
-        return None if v > 0.5 else (0.0 if v <= 0 else -view.max_decel_mps2)
-    a = -v * v / (2 * (front_m - 0.5))
-    return None if a < -view.max_decel_mps2 else a
+def _insert(rules: list[Rule], after: type, *new: Rule) -> None:
+    """Put ``new`` right after the rule of class ``after`` in the chain."""
+    k = next(n for n, r in enumerate(rules) if isinstance(r, after))
+    rules[k + 1:k + 1] = new
 
 
-def _time_to_cover(view: EgoView, dist_m: float) -> float:
-    """How long the ego needs to cover ``dist_m`` from its speed at its full acceleration."""
-    if dist_m <= 0:
-        return 0.0
-    v, a = view.speed_mps, min(view.max_accel_mps2, 10.0 * view.scale)
-    if not math.isfinite(a) or a <= 0:
-        return dist_m / max(v, 0.1)
-    return (-v + math.sqrt(v * v + 2 * a * dist_m)) / a
-
-
-def _give_way(view: EgoView, d: Decision) -> Decision:
-    """Stop before a world driver with right of way that would reach the conflict first."""
-    cap = math.inf
-    for e in view.encounters:
-        if not (e.known and e.other_keeps_rules) or e.ego_inside or cleared(view, e):
-            continue
-        if not ((e.other_major and not e.ego_major) or (e.other_inside and not e.ego_inside)):
-            continue
-        clear_me = (view.length_m + e.other_width_m) / 2
-        clear_other = (e.other_length_m + view.width_m) / 2
-        t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
-        if t_other >= _time_to_cover(view, e.ego_distance_m + clear_me) + HEADWAY_S:
-            continue  # a gap it accepts
-        stop = _stop_within(view, e.ego_distance_m - clear_me - view.length_m / 2)
-        if stop is not None:
-            cap = min(cap, stop)
-    if cap >= d.accel_mps2:
-        return d
-    return d._replace(accel_mps2=max(cap, -view.max_decel_mps2), note="give way")
+def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe") -> list[Rule]:
+    """The paper's rules with the safe policy's inserted (module docstring), for one vehicle."""
+    rules = paper_rules(controller, options)
+    params = controller.params
+    assert params is not None  # paper_rules checked it
+    _insert(rules, SelectPartners, WorldYields(), PredictReports(), InflateSafety(params))
+    _insert(rules, WithinReach, BreakDeadlocks(options.liveness))
+    rules += [KeepClear(), GiveWay(), SafetyFilter(params, controller.role, name, options.safety)]
+    return rules

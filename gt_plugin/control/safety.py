@@ -44,10 +44,11 @@ import math
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-from gt_plugin.control.policy import EgoView, Encounter, Uncertainty
+from gt_plugin.control.kinematics import stopping_distance_m, time_to_cover_s
+from gt_plugin.control.views import EgoView, Encounter, Uncertainty
 
 __all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared",
-           "footprint_half_m", "standing_in_the_way", "MIN_SIN"]
+           "footprint_half_m", "standing_in_the_way", "in_the_others_way", "MIN_SIN"]
 
 
 @dataclass(frozen=True)
@@ -68,25 +69,6 @@ class SafetyOptions:
     clearance_m: float = 0.5
     headway_s: float = 0.3
     start_delay_s: float = 0.5
-
-
-def _time_to(dist: float, v: float, a: float, v_cap: float = math.inf) -> float:
-    """Time to cover ``dist`` [m] from speed ``v`` at constant acceleration ``a`` (speed kept
-    within [0, v_cap]); inf if never."""
-    if dist <= 0:
-        return 0.0
-    if a > 0:
-        t_cap = (v_cap - v) / a if v_cap < math.inf else math.inf
-        d_cap = v * t_cap + a * t_cap * t_cap / 2 if t_cap < math.inf else math.inf
-        if dist <= d_cap:
-            return (-v + math.sqrt(v * v + 2 * a * dist)) / a
-        return t_cap + (dist - d_cap) / max(v_cap, 1e-9)
-    if a == 0:
-        return dist / v if v > 0 else math.inf
-    stop = v * v / (2 * -a)
-    if stop < dist:
-        return math.inf
-    return (v - math.sqrt(max(v * v - 2 * -a * dist, 0.0))) / -a
 
 
 MIN_SIN = math.sin(math.radians(3.0))  # paths meeting at under 3 degrees: treated as at 3
@@ -134,6 +116,15 @@ def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
     return d_o <= reach
 
 
+def in_the_others_way(view: EgoView, e: Encounter) -> bool:
+    """The mirror of :func:`standing_in_the_way`: whether the ego, standing where it is (nearest
+    within the other's view of it, the same bound), may have its footprint across the band the
+    other's sweeps (straight-line geometry: the other's view of the ego's lane is not measured)."""
+    d_me = e.ego_distance_m - view.uncertainty.other_position_m
+    return d_me <= footprint_half_m(view.length_m, view.width_m, e.other_width_m,
+                                    e.crossing_angle_rad)
+
+
 def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: SafetyOptions,
                      unc: Uncertainty, static: bool = False) -> tuple[float, float, float, float]:
     """(ego's distance to its zone entry, to its zone exit, the other's earliest entry time, the
@@ -158,13 +149,13 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     v_o = v_o + a_o * unc.latency_s
     delay = options.start_delay_s if e.other_speed_mps <= 0.0 and unc.other_speed_mps == 0.0 \
         else 0.0
-    t_in = delay + _time_to(d_o - o_in - grow_o, v_o, a_o)
+    t_in = delay + time_to_cover_s(d_o - o_in - grow_o, v_o, a_o)
     return entry, leave, t_in, d_o + o_out + grow_o
 
 
 def _stop_m(view: EgoView, v: float, dt: float, b: float) -> float:
     """Distance to stand still from speed ``v`` after one more step, braking as it can."""
-    return v * (dt + view.brake_delay_s) + v * v / (2 * b)
+    return stopping_distance_m(v, b, dt + view.brake_delay_s)
 
 
 def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, float]],
@@ -181,7 +172,7 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
             continue
         # (b): going on at max(u, 0) from its slowest speed it leaves before the other comes in
         rest = to_exit - v1_low * (dt + lag)
-        t_out = dt + lag + _time_to(rest, v1_low, max(u, 0.0)) if rest > 0 else \
+        t_out = dt + lag + time_to_cover_s(rest, v1_low, max(u, 0.0)) if rest > 0 else \
             (to_exit / v1_low if v1_low > 0 else math.inf)
         margin = t_in - t_out - options.headway_s
         worst = min(worst, margin)

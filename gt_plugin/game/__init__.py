@@ -3,7 +3,7 @@
 Imports numpy and numba only; no simulator, no I/O.
 """
 
-from gt_plugin.game.params import PARAM_FIELDS, GameParams, VehicleState
+from gt_plugin.game.params import PARAM_FIELDS, TANH_SATURATION, GameParams, VehicleState
 from gt_plugin.game.nplayer import (MAX_PASSES, NSolution, PairConflict, solve_nash_n,
                                     solve_stackelberg_n)
 from gt_plugin.game.reference import (reference_nash, reference_nash_n, reference_player_cost_n,
@@ -15,6 +15,7 @@ from gt_plugin.game.solvers import (free_action, nash_action, solve_nash, solve_
 
 __all__ = [
     "PARAM_FIELDS",
+    "TANH_SATURATION",
     "GameParams",
     "VehicleState",
     "JointDecision",

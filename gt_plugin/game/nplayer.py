@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 
 from gt_plugin.game.kernels import nash_kernel, stackelberg_kernel
-from gt_plugin.game.params import GameParams
+from gt_plugin.game.params import TANH_SATURATION, GameParams
 
 __all__ = ["PairConflict", "NSolution", "solve_nash_n", "solve_stackelberg_n", "MAX_PASSES"]
 
@@ -140,7 +140,7 @@ def _trajectories(v0: float, d0: float, acts: np.ndarray, horizon: int, dt: floa
 def _pair_term(x1: np.ndarray, x2: np.ndarray, horizon: int, cos: float, beta: float,
                ds: float) -> float:
     """C of eq. (6) for one pair of trajectories (terms exactly 0.0 far apart are skipped)."""
-    far = ds + 23.0 / beta
+    far = ds + TANH_SATURATION / beta
     far_sq = far * far
     total = 0.0
     for k in range(horizon):

@@ -18,7 +18,13 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["GameParams", "VehicleState", "PARAM_FIELDS"]
+__all__ = ["GameParams", "VehicleState", "PARAM_FIELDS", "TANH_SATURATION"]
+
+# tanh(-x) rounds to exactly -1.0 in double precision for x >= 23 (tanh(-23) = -1 + 2e-20), so a
+# collision term whose tanh argument is below -23 is exactly 0: beyond d_safe + 23 / beta apart,
+# two vehicles' predicted positions cost nothing. The kernels skip those terms; the policy drops
+# partners that cannot come that close.
+TANH_SATURATION = 23.0
 
 
 class VehicleState(NamedTuple):
@@ -118,13 +124,30 @@ class GameParams:
             raise KeyError(f"unknown GameParams field(s): {', '.join(unknown)}")
         return replace(self, **overrides)
 
+    def reach_m(self, speed_mps: float) -> float:
+        """The farthest the model lets a vehicle advance over the horizon [m]: every step
+        ``v <- v + a_max dt`` with the largest candidate action, ``d <- d - v dt``."""
+        t, dt = self.horizon_steps, self.dt_s
+        a = max(self.actions_mps2[-1], 0.0)
+        return speed_mps * t * dt + a * dt * dt * t * (t + 1) / 2
+
+    def collision_range_m(self, d_safe_m: float | None = None) -> float:
+        """The separation beyond which the collision term is exactly 0 [m]: ``d_safe +
+        TANH_SATURATION / beta`` (the pair's own ``d_safe_m`` if given)."""
+        return (self.d_safe_m if d_safe_m is None else d_safe_m) + TANH_SATURATION / self.beta
+
+    def interaction_range_m(self) -> float:
+        """How far from a conflict point a vehicle at rest can still be in a game [m]: its reach
+        over the horizon plus the collision term's range (a moving one adds ``v * T * dt``)."""
+        return self.reach_m(0.0) + self.d_safe_m + TANH_SATURATION / self.beta
+
     # Derived arrays for the compiled kernels. cached_property writes the instance __dict__
     # directly, so it works on a frozen dataclass and can never go stale (fields are frozen).
     @cached_property
     def kernel_scalars(self) -> np.ndarray:
         """Float64 vector the compiled kernels read: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos,
         and the squared separation beyond which the tanh argument is below -23 (``far_sq``)."""
-        far_m = self.d_safe_m + 23.0 / self.beta
+        far_m = self.collision_range_m()
         return np.array([self.dt_s, self.theta_speed, self.theta_effort, self.theta_collision,
                          self.beta, self.d_safe_m, self.v_desired_mps,
                          math.cos(self.crossing_angle_rad), far_m * far_m], dtype=np.float64)

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-from gt_plugin.control.policy import REST_SPEED_MPS, cleared
+from gt_plugin.control.views import REST_SPEED_MPS, cleared
 from gt_plugin.geometry import Body, footprints_overlap
 from gt_plugin.measure.listener import DecisionSample, StepSnapshot, VehicleSample
 from gt_plugin.measure.metrics import summarise_latency

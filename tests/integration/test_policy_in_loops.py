@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from gt_plugin.control import Decision, EgoView, PaperPolicy
+from gt_plugin.control import Decision, EgoView, Policy
 from gt_plugin.data import scenario_path, shipped_demo
 from gt_plugin.measure.listener import DecisionSample, StepSnapshot
 from gt_plugin.scenario import load_cases
@@ -40,7 +40,7 @@ def _half_metre_per_s2(self, view: EgoView) -> Decision:
 
 
 def test_the_sumo_loop_applies_what_the_policy_decides(monkeypatch):
-    monkeypatch.setattr(PaperPolicy, "decide", _half_metre_per_s2)
+    monkeypatch.setattr(Policy, "decide", _half_metre_per_s2)
     sumo_binary_env()
     world = SumoWorld(shipped_demo(), ["--no-warnings", "true"])
     rec = Decisions()
@@ -57,7 +57,7 @@ def test_the_sumo_loop_applies_what_the_policy_decides(monkeypatch):
 
 
 def test_the_hil_loop_applies_what_the_policy_decides(tmp_path: Path, monkeypatch):
-    monkeypatch.setattr(PaperPolicy, "decide", _half_metre_per_s2)
+    monkeypatch.setattr(Policy, "decide", _half_metre_per_s2)
     case = HW["1A"]  # symmetric: with the paper's policy both would stop
     cfg = write_case_files(case, tmp_path, layout_case(case, SumoCaseSetup()))
     sumo_binary_env()

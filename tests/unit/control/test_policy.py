@@ -7,11 +7,12 @@ import math
 import pytest
 
 from gt_plugin.control import (ConstantSpeed, ControllerConfig, EgoView, Encounter,
-                               MutualEncounter, NashController, PaperPolicy, Partner,
-                               PolicyOptions, StackelbergController, UnknownPolicyError,
-                               build_controller, cleared, make_policy, reach_m)
-from gt_plugin.game import (GameParams, PairConflict, VehicleState, free_action, nash_action,
-                            solve_nash_n, solve_stackelberg_n)
+                               MutualEncounter, NashController, Partner, Policy, PolicyOptions,
+                               StackelbergController, UnknownPolicyError, build_controller,
+                               cleared, make_policy)
+from gt_plugin.game import (TANH_SATURATION, GameParams, PairConflict, VehicleState, free_action,
+                            nash_action, solve_nash_n, solve_stackelberg, solve_stackelberg_n,
+                            stackelberg_action)
 
 P = GameParams()
 K = 10.0  # world metres per controller metre, as on the shipped network
@@ -28,7 +29,8 @@ def view(*encounters: Encounter, speed: float = 0.0, acc: float = math.inf,
 
 
 def test_one_partner_is_the_paper_pair_game_in_controller_units():
-    d = PaperPolicy(NashController(P)).decide(view(enc("o", 10.0, 12.0, 3.0), speed=2.0))
+    pol = make_policy("paper", NashController(P))
+    d = pol.decide(view(enc("o", 10.0, 12.0, 3.0), speed=2.0))
     angle = round(math.pi / 2, 6)  # the policy's cache key: a microradian
     expected = nash_action(VehicleState(1.0, 0.2), VehicleState(1.2, 0.3),
                            P.with_overrides(crossing_angle_rad=angle))
@@ -40,7 +42,7 @@ def test_cleared_conflicts_are_not_played():
     # the ego's centre 3.1 m past the point: more than half its length plus half the other's width
     v = view(enc("o", -3.1, 10.0))
     assert cleared(v, v.encounters[0])
-    d = PaperPolicy(NashController(P)).decide(v)
+    d = make_policy("paper", NashController(P)).decide(v)
     assert d.partners == () and math.isnan(d.nearest_m)
     assert d.accel_mps2 == free_action(VehicleState(0.0, 0.0), P) * K
     # the other past by more than half its length plus half the ego's width: cleared too
@@ -52,7 +54,7 @@ def test_several_partners_play_one_game_ordered_by_vehicle_id():
     ctrl = StackelbergController(P, is_leader=False)
     encounters = (enc("b", 10.0, 14.0, 2.0), enc("a", 8.0, 9.0, 4.0))
     mutual = (MutualEncounter("a", "b", 6.0, 7.0, math.pi / 3),)
-    d = PaperPolicy(ctrl).decide(view(*encounters, speed=3.0)._replace(mutual=mutual))
+    d = make_policy("paper", ctrl).decide(view(*encounters, speed=3.0)._replace(mutual=mutual))
     right = round(math.pi / 2, 6)
     # players: the ego, then its partners by id (a, b); the partners' own conflict included
     game = [PairConflict(0, 1, 0.8, 0.9, right), PairConflict(0, 2, 1.0, 1.4, right),
@@ -63,10 +65,10 @@ def test_several_partners_play_one_game_ordered_by_vehicle_id():
 
 
 def test_vehicles_out_of_reach_are_not_partners_and_change_nothing():
-    pol = PaperPolicy(NashController(P))
+    pol = make_policy("paper", NashController(P))
     near = enc("near", 10.0, 11.0, 2.0)
-    reach_far = reach_m(0.0, P)  # a car at rest 30 m (3 QCar-m) out cannot come near in 1.5 s
-    far_d = (reach_far + P.d_safe_m + 23.0 / P.beta + 0.01) * K
+    reach_far = P.reach_m(0.0)  # a car at rest 30 m (3 QCar-m) out cannot come near in 1.5 s
+    far_d = (reach_far + P.d_safe_m + TANH_SATURATION / P.beta + 0.01) * K
     far = enc("far", 5.0, far_d, 0.0)
     alone = pol.decide(view(near, speed=1.0))
     with_far = pol.decide(view(near, far, speed=1.0))
@@ -76,7 +78,7 @@ def test_vehicles_out_of_reach_are_not_partners_and_change_nothing():
 
 
 def test_signals_settle_conflicts_the_lights_keep_apart():
-    pol = PaperPolicy(NashController(P))
+    pol = make_policy("paper", NashController(P))
     free = pol.decide(view())
     red_other = enc("o", 10.0, 9.0)._replace(other_signal="r")
     assert pol.decide(view(red_other)).partners == ()
@@ -88,7 +90,7 @@ def test_signals_settle_conflicts_the_lights_keep_apart():
 
 
 def test_safety_distance_from_both_footprints():
-    pol = PaperPolicy(NashController(P), PolicyOptions(d_safe_margin_m=0.1))
+    pol = make_policy("paper", NashController(P), PolicyOptions(d_safe_margin_m=0.1))
     d = pol.decide(view(enc("o", 10.0, 12.0, 3.0), speed=2.0))
     touch = math.hypot((4.0 + 2.0) / 2, (4.0 + 2.0) / 2) / K  # both 4 m x 2 m: 0.424 QCar-m
     p = P.with_overrides(crossing_angle_rad=round(math.pi / 2, 6), d_safe_m=round(0.1 + touch, 9))
@@ -96,7 +98,7 @@ def test_safety_distance_from_both_footprints():
 
 
 def test_desired_speed_from_the_world():
-    pol = PaperPolicy(NashController(P))
+    pol = make_policy("paper", NashController(P))
     d = pol.decide(view(speed=2.0)._replace(v_desired_mps=6.0))
     assert d.accel_mps2 == free_action(VehicleState(0.0, 0.2),
                                        P.with_overrides(v_desired_mps=0.6)) * K
@@ -105,17 +107,22 @@ def test_desired_speed_from_the_world():
 def test_auto_roles_are_complementary():
     ctrl = build_controller("stackelberg", ControllerConfig(P, "auto"))
     for ego_major, other_major in ((True, False), (False, True), (True, True), (False, False)):
-        a = view(enc("b", 10.0, 10.0)._replace(ego_major=ego_major, other_major=other_major)
-                 )._replace(vehicle_id="a")
-        b = view(enc("a", 10.0, 10.0)._replace(ego_major=other_major, other_major=ego_major)
-                 )._replace(vehicle_id="b")
-        pa, pb = PaperPolicy(ctrl).partners(a)[0][0], PaperPolicy(ctrl).partners(b)[0][0]
-        assert pa.ego_leads is not pb.ego_leads
-        assert pa.ego_leads == (ego_major if ego_major != other_major else True)
+        # both 6 m (0.6 QCar-m) out at 2 m/s: a leader goes on, a follower brakes
+        a = view(enc("b", 6.0, 6.0, 2.0)._replace(ego_major=ego_major, other_major=other_major),
+                 speed=2.0)._replace(vehicle_id="a")
+        b = view(enc("a", 6.0, 6.0, 2.0)._replace(ego_major=other_major, other_major=ego_major),
+                 speed=2.0)._replace(vehicle_id="b")
+        a_leads = ego_major if ego_major != other_major else True  # else the lower id: a
+        at = P.with_overrides(crossing_angle_rad=round(math.pi / 2, 6))
+        me = VehicleState(0.6, 0.2)
+        for v, leads in ((a, a_leads), (b, not a_leads)):  # complementary roles
+            got = make_policy("paper", ctrl).decide(v).accel_mps2
+            assert got == stackelberg_action(me, me, at, leads) * K
+        assert stackelberg_action(me, me, at, True) != stackelberg_action(me, me, at, False)
 
 
 def test_unknown_state_holds_at_most_zero():
-    pol = PaperPolicy(NashController(P))
+    pol = make_policy("paper", NashController(P))
     alone = pol.decide(view(enc("o", 10.0, math.nan, math.nan, known=False)))
     assert alone.held and alone.accel_mps2 == 0.0 and alone.partners == ()
     free = free_action(VehicleState(0.0, 0.0), P)
@@ -126,13 +133,13 @@ def test_unknown_state_holds_at_most_zero():
 
 
 def test_command_is_clipped_to_the_vehicle_limits():
-    pol = PaperPolicy(NashController(P))
+    pol = make_policy("paper", NashController(P))
     free = pol.decide(view())
     assert free.accel_mps2 == free_action(VehicleState(0.0, 0.0), P) * K > 2.0
     assert pol.decide(view(acc=2.0)).accel_mps2 == 2.0
-    brake = PaperPolicy(ConstantSpeed()).decide(view(speed=1.0))
-    assert brake.accel_mps2 == 0.0
-    hard = PaperPolicy(NashController(P.with_overrides(v_desired_mps=0.05))).decide(
+    with pytest.raises(ValueError, match="needs a game controller"):
+        make_policy("paper", ConstantSpeed())
+    hard = make_policy("paper", NashController(P.with_overrides(v_desired_mps=0.05))).decide(
         view(speed=8.0, dec=3.0))
     assert hard.accel_mps2 == -3.0
 
@@ -144,10 +151,9 @@ def test_states_are_rounded_to_a_nanometre_so_exact_ties_survive_lane_arithmetic
     at = P.with_overrides(crossing_angle_rad=round(math.pi / 2, 6))
     me, other = VehicleState(d, v), VehicleState(d + residue, v)
     assert nash_action(other, me, at) != nash_action(me, other, at)  # unrounded, the tie breaks
-    a = PaperPolicy(NashController(P)).decide(view(enc("b", d * K, (d + residue) * K, v * K),
-                                                   speed=v * K))
-    b = PaperPolicy(NashController(P)).decide(view(enc("a", (d + residue) * K, d * K, v * K),
-                                                   speed=v * K))
+    pol = make_policy("paper", NashController(P))
+    a = pol.decide(view(enc("b", d * K, (d + residue) * K, v * K), speed=v * K))
+    b = pol.decide(view(enc("a", (d + residue) * K, d * K, v * K), speed=v * K))
     assert a.accel_mps2 == b.accel_mps2 < 0  # both yield: the paper's symmetric deadlock
 
 
@@ -165,7 +171,7 @@ def test_controllers_take_every_partner_at_once():
 
 def test_policies_by_name():
     pol = make_policy("paper", NashController(P))
-    assert pol.name == "paper" and isinstance(pol, PaperPolicy)
+    assert pol.name == "paper" and isinstance(pol, Policy)
     assert make_policy("safe", NashController(P)).name == "safe"
     with pytest.raises(UnknownPolicyError, match="'bold' is not one of paper, safe"):
         make_policy("bold", NashController(P))

@@ -9,9 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.control import (EgoView, Encounter, LivenessOptions, NashController, PaperPolicy,
-                               SafePolicy, StackelbergController, cleared)
-from gt_plugin.control.policy import Uncertainty
+from gt_plugin.control import (EgoView, Encounter, LivenessOptions, NashController, SafeOptions,
+                               StackelbergController, Uncertainty, cleared, make_policy)
 from gt_plugin.control.safe import _clearly_first
 from gt_plugin.control.safety import SafetyOptions
 from gt_plugin.data import scenario_path
@@ -55,7 +54,7 @@ def _view(vid, t, speed, *encounters, **kw):
 
 def test_the_order_is_inside_first_then_game_vehicles_then_right_of_way_then_id():
     def first_to_go(me: str, others: dict[str, dict]) -> bool:
-        pol = SafePolicy(NashController(P), liveness=LivenessOptions(wait_s=1.0))
+        pol = make_policy("safe", NashController(P), SafeOptions(liveness=LivenessOptions(wait_s=1.0)))
         for k in range(30):
             encs = [_enc(o, 6.0, 6.0, **kw) for o, kw in others.items()]
             note = pol.decide(_view(me, k * 0.1, 0.0, *encs)).note
@@ -72,7 +71,7 @@ def test_the_order_is_inside_first_then_game_vehicles_then_right_of_way_then_id(
 
 
 def test_a_higher_member_that_never_moves_is_not_waited_for_for_ever():
-    pol = SafePolicy(NashController(P), liveness=LivenessOptions(wait_s=1.0))
+    pol = make_policy("safe", NashController(P), SafeOptions(liveness=LivenessOptions(wait_s=1.0)))
     notes = []
     for k in range(60):
         notes.append(pol.decide(_view("b", k * 0.1, 0.0, _enc("a", 6.0, 6.0))).note)
@@ -80,7 +79,7 @@ def test_a_higher_member_that_never_moves_is_not_waited_for_for_ever():
 
 
 def test_keep_clear_stops_short_of_a_junction_without_room_beyond_it():
-    pol = SafePolicy(NashController(P))
+    pol = make_policy("safe", NashController(P))
     free = pol.decide(_view("a", 0.0, 2.0))
     blocked = pol.decide(_view("a", 0.1, 2.0, junction_ahead_m=12.0, exit_room_m=1.0))
     room = pol.decide(_view("a", 0.2, 2.0, junction_ahead_m=12.0, exit_room_m=10.0))
@@ -91,8 +90,8 @@ def test_keep_clear_stops_short_of_a_junction_without_room_beyond_it():
 
 
 def test_the_worlds_drivers_are_given_way_by_the_worlds_rules():
-    pol = SafePolicy(NashController(P))
-    paper = PaperPolicy(NashController(P))
+    pol = make_policy("safe", NashController(P))
+    paper = make_policy("paper", NashController(P))
     # a SUMO driver with right of way, arriving before the ego could clear: the ego stops short
     major = _enc("m", 10.0, 12.0, 4.0, other_major=True, ego_major=False, other_is_game=False,
                  other_keeps_rules=True)
@@ -105,9 +104,9 @@ def test_the_worlds_drivers_are_given_way_by_the_worlds_rules():
     # a SUMO driver that must give way to the ego and can still stop: it will, no game with it
     minor = _enc("m", 10.0, 12.0, 2.0, other_major=False, ego_major=True, other_is_game=False,
                  other_keeps_rules=True)
-    assert pol.partners(_view("a", 0.0, 2.0, minor))[0] == []
+    assert pol.decide(_view("a", 0.0, 2.0, minor)).partners == ()
     late = minor._replace(other_distance_m=4.0, other_speed_mps=8.0)  # too close to stop
-    assert [p.vehicle_id for p in pol.partners(_view("a", 0.0, 2.0, late))[0]] == ["m"]
+    assert pol.decide(_view("a", 0.0, 2.0, late)).partners == ("m",)
 
 
 def test_cleared_is_symmetric_in_the_footprints():
@@ -116,8 +115,8 @@ def test_cleared_is_symmetric_in_the_footprints():
 
 
 def test_stackelberg_followers_in_deadlock_resolve_too():
-    pol_a = SafePolicy(StackelbergController(P, is_leader=False))
-    pol_b = SafePolicy(StackelbergController(P, is_leader=False))
+    pol_a = make_policy("safe", StackelbergController(P, is_leader=False))
+    pol_b = make_policy("safe", StackelbergController(P, is_leader=False))
     d_a = d_b = None
     for k in range(15):  # a deadlock after wait_s = 1 s; b's patience with a lasts another 1 s
         t = k * 0.1
