@@ -29,17 +29,18 @@ from typing import Callable, Iterable
 
 import numpy as np
 
-from gt_plugin.control import (Decision, EgoView, Encounter, Uncertainty, VehiclePolicy,
-                               make_policy)
+from gt_plugin.control import Decision, EgoView
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import ConflictCache, Path, PathError, build_path, centre_s
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
                                         VehicleSample, cleanup, notify)
 from gt_plugin.measure.metrics import LatencySummary, summarise_latency
-from gt_plugin.specs import GameSpec, SpecError, check_step, parse_spec
+from gt_plugin.perception import (QCAR_LINK_KNOWS, EgoKnowledge, GameVehicle, PathScene,
+                                  Sighting, register_game_vehicle, view_of)
+from gt_plugin.specs import GameSpec, SpecError, parse_spec
 from gt_plugin.sumo.world import SumoWorld, VehicleObservation
 from hil_bridge import DelayedLink, Fault, HilParams, QCarDriver, SimulatedQCar2
-from hil_bridge.driver import BrakingResponse, braking_response
+from hil_bridge.driver import braking_response
 from hil_bridge.protocol import QCar2
 from hil_bridge.watchdog import check_age, check_deadline
 
@@ -101,22 +102,26 @@ class HilRun:
 
 @dataclass
 class _Car:
-    """One game car in the loop: its spec, policy, QCar driver, outgoing link and path."""
+    """One game car in the loop: its registration, QCar driver, outgoing link and path."""
 
-    vid: str
-    spec: GameSpec
-    policy: VehiclePolicy
+    game: GameVehicle
     driver: QCarDriver
     link: DelayedLink
     path: Path
     s0_sumo: float
     length_m: float
     width_m: float
-    limits: tuple[float, float]
     next_tick_s: float
-    braking: BrakingResponse  # how its QCar carries out full braking (SUMO units)
     latency: list[tuple[float, float]] = field(default_factory=list)
     truth_at_step: float = 0.0  # true progress [QCar m] at the last SUMO step
+
+    @property
+    def vid(self) -> str:
+        return self.game.vehicle_id
+
+    @property
+    def spec(self) -> GameSpec:
+        return self.game.spec
 
     @property
     def accel_bound_mps2(self) -> float:
@@ -302,7 +307,9 @@ def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParam
               params: HilParams, dt: float, rng: np.random.Generator,
               make: Callable[[str, int], QCar2], policy: str, cars: dict[str, _Car],
               background: dict[str, _Background]) -> None:
-    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", base, policy)
+    limits = world.limits(vid)
+    spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", base, policy,
+                      limits, params.scale.sumo_m_per_qcar_m)
     try:
         path: Path | None = build_path(world, o.lane_id, world.route_ahead(vid))
     except PathError:
@@ -317,7 +324,14 @@ def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParam
                                       s0, o.speed_mps, world.time_s())
         return
     assert path is not None
-    check_step(spec, dt, f"vehicle {vid!r}")
+
+    def braking(spec: GameSpec) -> tuple[float, float]:
+        """How its QCar carries out full braking (SUMO units)."""
+        acts = spec.params.actions_mps2
+        b = braking_response(params, max(acts), min(acts), spec.params.dt_s)
+        return b.delay_s, params.scale.to_sumo_mps2(b.decel_mps2)
+
+    game = register_game_vehicle(vid, spec, dt, params.scale.sumo_m_per_qcar_m, limits, braking)
     if o.speed_mps > 1e-9:
         raise SpecError(f"vehicle {vid!r}: a QCar starts from rest in the hil stage "
                         f"(it departs at {o.speed_mps} m/s)")
@@ -327,13 +341,8 @@ def _register(world: SumoWorld, vid: str, o: VehicleObservation, base: GameParam
     # the car's own link noise: drawn from the car's seed (the stream the seeded results rest on)
     link_rng = np.random.default_rng(np.random.default_rng(car_seed + 1).integers(2 ** 63))
     driver = QCarDriver(vid, make(vid, car_seed), params)
-    pol = make_policy(spec.policy, spec.build(), spec.policy_options)
-    acts = spec.params.actions_mps2
-    braking = braking_response(params, max(acts), min(acts), spec.params.dt_s) \
-        if pol.name != "paper" else BrakingResponse(0.0, math.inf)  # the paper ignores it
-    car = _Car(vid, spec, pol, driver, DelayedLink(params.link, link_rng), path, s0, o.length_m,
-               o.width_m, world.limits(vid), world.time_s() + phase,
-               BrakingResponse(braking.delay_s, params.scale.to_sumo_mps2(braking.decel_mps2)))
+    car = _Car(game, driver, DelayedLink(params.link, link_rng), path, s0, o.length_m,
+               o.width_m, world.time_s() + phase)
     driver.start()
     cars[vid] = car
 
@@ -365,51 +374,52 @@ def _samples(cars: dict[str, _Car], background: dict[str, _Background], t: float
 def _view(car: _Car, me_s: float, pos_m: float, speed_mps: float, t: float,
           cars: dict[str, _Car], background: dict[str, _Background], conflicts: ConflictCache,
           params: HilParams) -> tuple[EgoView | None, str]:
-    """What the car knows (SUMO units), or (None, reason) when a peer's state is stale.
+    """What the car knows (SUMO units), or (None, reason) when a peer's state it meets is stale.
 
-    Its uncertainty: the bounds of :meth:`hil_bridge.HilParams.bounds` on its own estimate and
-    on the reports it holds (the largest over them), and the age of the oldest report."""
+    Its perception: its own estimate and its bounds (:meth:`hil_bridge.HilParams.bounds`), and
+    every other car and background vehicle as the link delivers it (a car declares its role and
+    policy once, with its first message), the report's age and bounds with it."""
     scale = params.scale
-    others: list[tuple[str, Path, float, DelayedLink, float, float, bool, str, str]] = []
-    for oid, other in cars.items():
-        if oid != car.vid:  # a car declares its role and policy once, with its first message
-            others.append((oid, other.path, other.s0_sumo, other.link, other.length_m,
-                           other.width_m, True, other.spec.role if other.spec.role != "-" else "",
-                           other.policy.name))
-    for oid, b in background.items():
-        if b.path is not None:
-            others.append((oid, b.path, b.s0_sumo, b.link, b.length_m, b.width_m, False, "", ""))
-    encounters = []
     a_bound = car.accel_bound_mps2
     own = params.bounds(pos_m, speed_mps, 0.0, 0.0, a_bound)
-    unc_other_pos = unc_other_spd = age = 0.0
-    for oid, path, s0, link, length, width, is_game, role, pol in others:
-        c = conflicts.get(car.vid, car.path, oid, path)
-        if c is None:
-            continue
+    paths: dict[str, Path] = {car.vid: car.path}
+    sightings: dict[str, Sighting] = {}
+    ages: dict[str, float] = {}
+
+    def sighted(oid: str, path: Path, s0: float, link: DelayedLink, length: float, width: float,
+                is_game: bool, declared: tuple[str, str]) -> None:
+        paths[oid] = path
         msg = link.receive(t)
         if msg is None:  # no word from it yet
-            encounters.append(Encounter(oid, c.s_a - me_s, math.nan, math.nan, c.angle_rad,
-                                        length, width, known=False, other_is_game=is_game))
-            continue
-        stale = check_age(t - msg.sent_s, params.watchdog)
-        if stale:
-            return None, stale
+            sightings[oid] = Sighting(oid, False, math.nan, math.nan, length, width,
+                                      is_game=is_game)
+            return
         b = params.bounds(pos_m, speed_mps, msg.position_m, msg.speed_mps, a_bound)
-        unc_other_pos = max(unc_other_pos, b.other_position_m)
-        unc_other_spd = max(unc_other_spd, b.other_speed_mps)
-        age = max(age, t - msg.sent_s)
-        encounters.append(Encounter(oid, c.s_a - me_s,
-                                    c.s_b - (s0 + scale.to_sumo_m(msg.position_m)),
-                                    scale.to_sumo_mps(msg.speed_mps), c.angle_rad, length, width,
-                                    other_is_game=is_game, other_role=role, other_policy=pol))
-    max_acc, max_dec = car.limits
-    unc = Uncertainty(scale.to_sumo_m(own.own_position_m), scale.to_sumo_mps(own.own_speed_mps),
-                      scale.to_sumo_m(unc_other_pos), scale.to_sumo_mps(unc_other_spd), age)
-    return EgoView(car.vid, scale.to_sumo_mps(speed_mps), car.length_m, car.width_m,
-                   scale.sumo_m_per_qcar_m, max_acc, max_dec, tuple(encounters), time_s=t,
-                   uncertainty=unc, brake_delay_s=car.braking.delay_s,
-                   brake_decel_mps2=car.braking.decel_mps2), ""
+        ages[oid] = t - msg.sent_s
+        sightings[oid] = Sighting(oid, True, s0 + scale.to_sumo_m(msg.position_m),
+                                  scale.to_sumo_mps(msg.speed_mps), length, width, "", is_game,
+                                  False, *declared, ages[oid], scale.to_sumo_m(b.other_position_m),
+                                  scale.to_sumo_mps(b.other_speed_mps))
+
+    for oid, other in cars.items():
+        if oid != car.vid:
+            sighted(oid, other.path, other.s0_sumo, other.link, other.length_m, other.width_m,
+                    True, other.game.declared)
+    for oid, b in background.items():
+        if b.path is not None:
+            sighted(oid, b.path, b.s0_sumo, b.link, b.length_m, b.width_m, False, ("", ""))
+    g = car.game
+    ego = EgoKnowledge(car.vid, me_s, scale.to_sumo_mps(speed_mps), car.length_m, car.width_m,
+                       g.max_accel_mps2, g.max_decel_mps2, "", scale.to_sumo_m(own.own_position_m),
+                       scale.to_sumo_mps(own.own_speed_mps), g.brake_delay_s, g.brake_decel_mps2)
+    scene = PathScene(QCAR_LINK_KNOWS, paths, sightings, conflicts)
+    look = scene.look(ego)
+    for m in look.meetings:  # the watchdog: a state it meets may not be too old
+        if m.other_id in ages:
+            stale = check_age(ages[m.other_id], params.watchdog)
+            if stale:
+                return None, stale
+    return view_of(scene, ego, scale.sumo_m_per_qcar_m, t, look), ""
 
 
 def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Background],
@@ -432,7 +442,7 @@ def _tick(car: _Car, t: float, cars: dict[str, _Car], background: dict[str, _Bac
             if view is None:
                 fault, kind = stale, "stale_data"
             else:
-                decision = car.policy.decide(view)
+                decision = car.game.policy.decide(view)
         except Exception as exc:  # the watchdog's job: a controller failure stops the car
             fault, kind = f"{type(exc).__name__}: {exc}", "controller_exception"
         compute_ns = clock_ns() - t0

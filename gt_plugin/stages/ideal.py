@@ -18,14 +18,16 @@ import time
 from dataclasses import dataclass
 from typing import Callable, ClassVar
 
-from gt_plugin.control import (Controller, EgoView, Encounter, Partner, VehiclePolicy,
-                               make_policy)
+from gt_plugin.control import Controller, Partner
 from gt_plugin.game import VehicleState
 from gt_plugin.geometry import QCAR2_BODY, Body, pose
 from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
+from gt_plugin.perception import (PAIR_KNOWS, EgoKnowledge, GameVehicle, PairScene, Sighting,
+                                  register_game_vehicle, view_of)
 from gt_plugin.scenario import CaseSpec, build_controller
+from gt_plugin.specs import GameSpec
 
-__all__ = ["IdealStage", "simulate_pair"]
+__all__ = ["IdealStage", "simulate_pair", "pair_knowledge", "WORLD_SCALE"]
 
 
 def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
@@ -55,8 +57,8 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
     clock_ns
         The clock that times each decision (inject a fake one for byte-identical traces).
     policy
-        ``paper``: the controllers are called directly every step. Otherwise the policy of that
-        name decides for each game vehicle from its view of the pair.
+        ``paper``: the controllers are called directly every step. Otherwise each game vehicle
+        is registered with the policy of that name and decides from its view of the pair.
 
     Returns
     -------
@@ -69,8 +71,11 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
     ctrls = (ego, obstacle)
     angles = (0.0, crossing_angle_rad)
     rec = PairRecorder(body, body)
-    policies: list[VehiclePolicy | None] = [
-        make_policy(policy, c) if policy != "paper" and c.is_game else None for c in ctrls]
+    games: list[GameVehicle | None] = [
+        register_game_vehicle(PAIR_NAMES[i], GameSpec(c.name, c.role or "-", c.params, policy),
+                              dt_s, WORLD_SCALE)
+        if policy != "paper" and c.is_game and c.params is not None else None
+        for i, c in enumerate(ctrls)]
     for k in range(steps + 1):
         t = round(k * dt_s, 9)
         rec.poses(t, pose(states[0].distance_m, angles[0]), pose(states[1].distance_m, angles[1]))
@@ -82,15 +87,17 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
         accels = [0.0, 0.0]
         for i in (0, 1):
             me, other = states[i], states[1 - i]
-            pol = policies[i]
+            g = games[i]
             t0 = clock_ns()
-            if pol is None:
+            if g is None:
                 accels[i] = float(ctrls[i].decide(me, (Partner(me.distance_m, other,
                                                                crossing_angle_rad),)))
             else:
-                accels[i] = pol.decide(pair_view(PAIR_NAMES[i], PAIR_NAMES[1 - i], me, other,
-                                                 crossing_angle_rad, body, t, ctrls[1 - i],
-                                                 policies[1 - i])).accel_mps2 / WORLD_SCALE
+                scene, ego_k = pair_knowledge(PAIR_NAMES[i], PAIR_NAMES[1 - i], me, other,
+                                              crossing_angle_rad, body, ctrls[1 - i],
+                                              games[1 - i])
+                view = view_of(scene, ego_k, WORLD_SCALE, t)
+                accels[i] = g.policy.decide(view).accel_mps2 / WORLD_SCALE
             elapsed_us = (clock_ns() - t0) / 1000.0 if ctrls[i].is_game else math.nan
             rec.vehicle(t, PAIR_NAMES[i], ctrls[i].is_game, me.distance_m, me.speed_mps,
                         accels[i], elapsed_us)
@@ -105,20 +112,37 @@ def simulate_pair(ego: Controller, obstacle: Controller, ego_init: VehicleState,
 WORLD_SCALE = 10.0  # the policy sees the pair as the SUMO stage does: full-scale metres, 1:10
 
 
-def pair_view(me_id: str, other_id: str, me: VehicleState, other: VehicleState, angle: float,
-              body: Body, t: float, other_ctrl: Controller,
-              other_policy: VehiclePolicy | None) -> EgoView:
-    """What one of the pair knows (its state and the other's, as given: the true ones in the
-    kinematic model; the qlabs stage gives its estimates), in the full-scale
+def pair_knowledge(me_id: str, other_id: str, me: VehicleState, other: VehicleState | None,
+                   angle: float, body: Body, other_ctrl: Controller,
+                   other_game: GameVehicle | None, age_s: float = 0.0,
+                   bounds: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0),
+                   braking: tuple[float, float] = (0.0, math.inf)
+                   ) -> tuple[PairScene, EgoKnowledge]:
+    """What one of a pair knows (its state and the other's, as given: the true ones in the
+    kinematic model; the qlabs stage gives its estimates, their bounds and age), in the full-scale
     world units the SUMO and hil stages give the policy (``WORLD_SCALE`` metres per QCar metre),
-    so that its world-unit thresholds mean the same on every stage."""
+    so that its world-unit thresholds mean the same on every stage.
+
+    ``other`` None: the ego has no state of it yet (qlabs: no message has arrived); ``bounds``:
+    (own position, own speed, other's position, other's speed) [QCar units]; ``braking``: its
+    drivetrain's (delay [s], deceleration [world m/s^2])."""
     k = WORLD_SCALE
-    role = getattr(other_ctrl, "role", "") if other_ctrl.is_game else ""
-    e = Encounter(other_id, me.distance_m * k, other.distance_m * k, other.speed_mps * k, angle,
-                  body.length_m * k, body.width_m * k, other_is_game=other_ctrl.is_game,
-                  other_role=role, other_policy=other_policy.name if other_policy else "")
-    return EgoView(me_id, me.speed_mps * k, body.length_m * k, body.width_m * k, k,
-                   encounters=(e,), time_s=t)
+    if other is None:
+        seen = Sighting(other_id, False, math.nan, math.nan, body.length_m * k,
+                        body.width_m * k, is_game=other_ctrl.is_game)
+        d_other = math.nan
+    else:
+        role, pol = other_game.declared if other_game is not None else ("", "")
+        seen = Sighting(other_id, True, math.nan, other.speed_mps * k, body.length_m * k,
+                        body.width_m * k, "", other_ctrl.is_game, False, role, pol, age_s,
+                        bounds[2] * k, bounds[3] * k)
+        d_other = other.distance_m * k
+    scene = PairScene(PAIR_KNOWS, angle, {me_id: me.distance_m * k, other_id: d_other},
+                      {other_id: seen})
+    ego = EgoKnowledge(me_id, math.nan, me.speed_mps * k, body.length_m * k, body.width_m * k,
+                       position_bound_m=bounds[0] * k, speed_bound_mps=bounds[1] * k,
+                       brake_delay_s=braking[0], brake_decel_mps2=braking[1])
+    return scene, ego
 
 
 @dataclass(frozen=True)

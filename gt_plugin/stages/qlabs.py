@@ -25,15 +25,17 @@ from typing import Callable, ClassVar
 
 import numpy as np
 
-from gt_plugin.control import Controller, EgoView, Uncertainty, VehiclePolicy, make_policy
+from gt_plugin.control import Controller, EgoView
 from gt_plugin.game import VehicleState, warm_up
 from gt_plugin.geometry import QCAR2_BODY
 from gt_plugin.measure.metrics import summarise_latency
 from gt_plugin.measure.recorder import PAIR_NAMES, PairRecorder, PairResult
 from gt_plugin.scenario import CaseSpec, build_controller
-from gt_plugin.stages.ideal import WORLD_SCALE, pair_view
+from gt_plugin.perception import GameVehicle, register_game_vehicle, view_of
+from gt_plugin.specs import GameSpec
+from gt_plugin.stages.ideal import WORLD_SCALE, pair_knowledge
 from hil_bridge import DelayedLink, HilParams, PalQCar2, QCarDriver
-from hil_bridge.driver import BrakingResponse, braking_response
+from hil_bridge.driver import braking_response
 from hil_bridge.protocol import QCar2, stop_and_terminate
 from hil_bridge.qlabs import QLabsScene
 
@@ -48,7 +50,7 @@ class _Car:
     d0_m: float  # its distance to the conflict point at the start [QCar m]
     direction: tuple[float, float]  # its unit heading
     controller: Controller
-    policy: VehiclePolicy | None  # game cars only
+    game: GameVehicle | None  # game cars only
     driver: QCarDriver | None  # game cars only
     link: DelayedLink
     v_mps: float = 0.0  # a scripted car's speed [QCar m/s]
@@ -91,10 +93,10 @@ def run_case_on_qlabs(case: CaseSpec, seed: int, params: HilParams, policy: str,
             car = _Car(PAIR_NAMES[k], k, spec.distance_m, d, ctrl, None, None, link,
                        v_mps=spec.speed_mps)
             if ctrl.is_game:
+                car.game = _register(car.name, ctrl, policy, params, p.dt_s)
                 ports = scene.start_model(k, k)
                 car.driver = QCarDriver(car.name, make_car(ports.hil, params), params)
                 car.driver.start()
-                car.policy = make_policy(policy, ctrl)
             cars.append(car)
         scene.watch(0)
         return _loop(case, cars, params, scene, latency_skip_s, clock, sleep, clock_ns)
@@ -116,9 +118,6 @@ def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene
     period = params.period_s
     ticks = int(round(case.duration_s / period))
     rec = PairRecorder(QCAR2_BODY, QCAR2_BODY)
-    acts = p.actions_mps2
-    braking = braking_response(params, max(acts), min(acts), p.dt_s) \
-        if any(c.policy is not None and c.policy.name != "paper" for c in cars) else None
     start = clock()
     for k in range(ticks + 1):
         t = round(k * period, 9)
@@ -149,8 +148,9 @@ def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene
                 continue
             c.link.send(t, pos, v)
             t0 = clock_ns()
-            view = _view(c, other, pos, v, t, params, braking, case)
-            accel = c.policy.decide(view).accel_mps2 / WORLD_SCALE if view is not None else 0.0
+            view = _view(c, other, pos, v, t, params, case)
+            assert c.game is not None
+            accel = c.game.policy.decide(view).accel_mps2 / WORLD_SCALE
             c.latency_us.append((t, (clock_ns() - t0) / 1000.0))
             c.driver.drive(accel, p.dt_s)
     result = rec.result(latency_skip_s)
@@ -169,30 +169,48 @@ def _script(c: _Car, model_dt_s: float, period_s: float, scene: QLabsScene) -> N
     scene.drive(c.actor, c.v_mps)
 
 
+def _register(name: str, ctrl: Controller, policy: str, params: HilParams,
+              dt_s: float) -> GameVehicle:
+    """A game car of the pair, registered as every stage registers its game vehicles."""
+
+    def braking(spec: GameSpec) -> tuple[float, float]:
+        # the hil stage's model of the QCar's braking: QLabs' car would have to be measured
+        acts = spec.params.actions_mps2
+        b = braking_response(params, max(acts), min(acts), spec.params.dt_s)
+        return b.delay_s, b.decel_mps2 * WORLD_SCALE
+
+    spec = GameSpec(ctrl.name, ctrl.role or "-", ctrl.params, policy)  # type: ignore[arg-type]
+    return register_game_vehicle(name, spec, dt_s, WORLD_SCALE, braking=braking)
+
+
 def _view(c: _Car, other: _Car, pos_m: float, v_mps: float, t: float, params: HilParams,
-          braking: BrakingResponse | None, case: CaseSpec) -> EgoView | None:
-    """What car ``c`` knows (None: no word from the other yet): the ideal stage's view of the
-    pair, from its own odometry and the other's last report, with its uncertainty and braking.
+          case: CaseSpec) -> EgoView:
+    """What car ``c`` knows: the ideal stage's view of the pair, from its own odometry and the
+    other's last report (none yet: the other is not known, and the policy holds the car), with
+    its uncertainty and braking.
 
     Those are the hil stage's models (``HilParams.bounds``, ``braking_response``): QLabs does not
     publish its virtual sensors' errors, so the bounds of the simulated QCar 2 stand in for them,
     an assumption a QLabs run would have to check."""
-    k = WORLD_SCALE
     msg = other.link.receive(t)
-    if msg is None:
-        return None
+    assert c.game is not None
     acts = case.params.actions_mps2
+    braking = (c.game.brake_delay_s, c.game.brake_decel_mps2)
+    if msg is None:
+        own = params.bounds(pos_m, v_mps, 0.0, 0.0, max(abs(a) for a in acts))
+        scene, ego = pair_knowledge(c.name, other.name, VehicleState(c.d0_m - pos_m, v_mps),
+                                    None, case.params.crossing_angle_rad, QCAR2_BODY,
+                                    other.controller, other.game, 0.0,
+                                    (own.own_position_m, own.own_speed_mps, 0.0, 0.0), braking)
+        return view_of(scene, ego, WORLD_SCALE, t)
     b = params.bounds(pos_m, v_mps, msg.position_m, msg.speed_mps, max(abs(a) for a in acts))
-    view = pair_view(c.name, other.name, VehicleState(c.d0_m - pos_m, v_mps),
-                     VehicleState(other.d0_m - msg.position_m, msg.speed_mps),
-                     case.params.crossing_angle_rad, QCAR2_BODY, t, other.controller,
-                     other.policy)
-    delay, decel = (braking.delay_s, braking.decel_mps2 * k) if braking is not None \
-        else (0.0, math.inf)
-    return view._replace(
-        uncertainty=Uncertainty(b.own_position_m * k, b.own_speed_mps * k,
-                                b.other_position_m * k, b.other_speed_mps * k, t - msg.sent_s),
-        brake_delay_s=delay, brake_decel_mps2=decel)
+    scene, ego = pair_knowledge(c.name, other.name, VehicleState(c.d0_m - pos_m, v_mps),
+                                VehicleState(other.d0_m - msg.position_m, msg.speed_mps),
+                                case.params.crossing_angle_rad, QCAR2_BODY, other.controller,
+                                other.game, t - msg.sent_s,
+                                (b.own_position_m, b.own_speed_mps, b.other_position_m,
+                                 b.other_speed_mps), braking)
+    return view_of(scene, ego, WORLD_SCALE, t)
 
 
 @dataclass(frozen=True)

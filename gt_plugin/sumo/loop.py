@@ -27,20 +27,18 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, NamedTuple
 
-from gt_plugin.control import (EgoView, Encounter, MutualEncounter, VehiclePolicy, make_policy,
-                               reach_m)
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import Path, PathError, build_path, lane_path
-from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, passages_ahead
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
                                         VehicleSample, cleanup, notify)
 from gt_plugin.paramsets import PAPER, ParamSet
-from gt_plugin.specs import GameSpec, check_step, parse_spec
+from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkScene, Sighting,
+                                  register_game_vehicle, view_of)
+from gt_plugin.specs import parse_spec
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
 
-__all__ = ["LoopOptions", "run_loop", "BLOCKING_SPEED_MPS"]
-
-BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
+__all__ = ["LoopOptions", "run_loop"]
 
 
 @dataclass(frozen=True)
@@ -71,15 +69,6 @@ class LoopOptions:
     policy: str = "paper"
     speed_mode: int = SPEED_MODE
     assign: Callable[[str], dict[str, str]] | None = None
-
-
-@dataclass
-class _Game:
-    """A game vehicle while it is in the simulation."""
-
-    spec: GameSpec
-    policy: VehiclePolicy
-    limits: tuple[float, float]
 
 
 @dataclass
@@ -134,11 +123,13 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     # poses and accelerations are read only for listeners that look at them (not the traffic
     # experiment's counts, which need speeds only)
     poses = any(getattr(ls, "wants_poses", True) for ls in active)
-    games: dict[str, _Game] = {}
+    games: dict[str, GameVehicle] = {}
     tracks: dict[str, _Track] = {}
+    passages: dict[str, tuple[Passage, ...]] = {}
+    keeps: dict[str, bool] = {}  # whether a world driver gives way by SUMO's rules (its vType's)
     links = LinkTable(world)
     approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
-    index_params = [options.params.base]  # the widest reach any game vehicle's model has
+    widest = options.params.base  # the widest reach any game vehicle's model has
 
     while True:
         t = world.time_s()
@@ -148,10 +139,16 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             del games[vid]  # arrived, removed or teleported away
         for vid in [v for v in tracks if v not in present_set]:
             del tracks[vid]
+            passages.pop(vid, None)
+            keeps.pop(vid, None)
             approach.pop(vid, None)
         for vid in world.departed_ids():
             if vid in present_set and vid not in games:
-                _register(world, vid, options, dt, games, index_params)
+                g = _register(world, vid, options, dt)
+                if g is not None:
+                    games[vid] = g
+                    if g.spec.params.interaction_range_m() > widest.interaction_range_m():
+                        widest = g.spec.params
         if end_s is not None and t >= end_s - 1e-9:
             break
         if not present and world.min_expected() == 0:
@@ -170,15 +167,37 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                     if vid in games:
                         raise  # a game vehicle must be able to follow its route
                     tracks[vid] = _Track(None)  # SUMO drives it; it cannot be a partner now
+                passages[vid] = tracks[vid].passages
             if not o.lane_id.startswith(":"):
                 approach[vid] = o.lane_id
-        here, index = _index(obs, tracks, index_params, scale)
-        signals: dict[str, dict[str, str]] = {}
+        here, index = _index(obs, tracks, widest, scale)
+
+        def sight(vid: str) -> Sighting | None:
+            o = obs.get(vid)
+            if o is None:
+                return None
+            h = here.get(vid)
+            g = games.get(vid)
+            if g is not None:
+                role, pol = g.declared
+                return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
+                                o.width_m, o.lane_id, True, False, role, pol)
+            k = keeps.get(vid)
+            if k is None:
+                k = keeps[vid] = world.keeps_right_of_way(vid)
+            return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
+                            o.width_m, o.lane_id, False, k)
+
+        scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world)
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
             me = obs[gid]
-            view = _view(world, gid, g, obs, tracks, here, index, links, signals, scale, t,
-                         games)
+            h = here[gid]
+            v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
+            view = view_of(scene, EgoKnowledge(gid, h.s_m, me.speed_mps, me.length_m,
+                                               me.width_m, g.max_accel_mps2, g.max_decel_mps2,
+                                               me.lane_id, v_desired_mps=v_des,
+                                               reach_m=h.reach_m), scale, t)
             t0 = clock_ns()
             d = g.policy.decide(view)
             decision_us = (clock_ns() - t0) / 1000.0
@@ -195,34 +214,30 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     return t_end
 
 
-def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
-              games: dict[str, _Game], index_params: list[GameParams]) -> None:
+def _register(world: SumoWorld, vid: str, options: LoopOptions,
+              dt: float) -> GameVehicle | None:
+    """A departing vehicle as a game vehicle (None: SUMO drives it)."""
     if options.assign is not None and not world.parameter(vid, "gt.controller"):
         for key, value in options.assign(vid).items():
             world.set_parameter(vid, key, value)
+    limits = world.limits(vid)
     spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", options.params,
-                      options.policy, world.limits(vid), options.scale)
+                      options.policy, limits, options.scale)
     if spec is None:
-        return
-    check_step(spec, dt, f"vehicle {vid!r}")
+        return None
+    g = register_game_vehicle(vid, spec, dt, options.scale, limits)
     world.take_control(vid, options.speed_mode)
-    games[vid] = _Game(spec, make_policy(spec.policy, spec.build(), spec.policy_options),
-                       world.limits(vid))
-    p, widest = spec.params, index_params[0]
-    if reach_m(0.0, p) + p.d_safe_m + 23.0 / p.beta > \
-            reach_m(0.0, widest) + widest.d_safe_m + 23.0 / widest.beta:
-        index_params[0] = p
+    return g
 
 
-def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
-           index_params: list[GameParams], scale: float
-           ) -> tuple[dict[str, _Here], JunctionIndex]:
-    """Every vehicle's place on its path, and the junctions it can reach within the horizon."""
-    p = index_params[0]
+def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track], p: GameParams,
+           scale: float) -> tuple[dict[str, _Here], JunctionIndex]:
+    """Every vehicle's place on its path, and the junctions it can reach within the horizon of
+    the widest game model ``p``."""
     # the widest model's reach (``reach_m`` unrolled: v T dt + a_max dt^2 T (T + 1) / 2), plus
     # the collision term's range; a footprint of slack is added per vehicle
     horizon_s = p.horizon_steps * p.dt_s
-    fixed = (reach_m(0.0, p) + p.d_safe_m + 23.0 / p.beta) * scale
+    fixed = p.interaction_range_m() * scale
     here: dict[str, _Here] = {}
     index = JunctionIndex()
     for vid, o in obs.items():
@@ -246,100 +261,8 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
     return here, index
 
 
-def _state(world: SumoWorld, signals: dict[str, dict[str, str]], pas: Passage) -> str:
-    """The link's current signal state ('' if no light controls it), read once a step a lane."""
-    link = pas.link
-    if not link.signalised:
-        return ""
-    states = signals.get(link.from_lane)
-    if states is None:
-        states = signals[link.from_lane] = world.link_states(link.from_lane)
-    return states.get(link.to_lane, "")
-
-
-def _major(pas: Passage, state: str) -> bool:
-    return state == "G" if pas.link.signalised else pas.link.major
-
-
-def _view(world: SumoWorld, gid: str, g: _Game, obs: dict[str, VehicleObservation],
-          tracks: dict[str, _Track], here: dict[str, _Here], index: JunctionIndex,
-          links: LinkTable, signals: dict[str, dict[str, str]], scale: float,
-          t: float, games: dict[str, _Game]) -> EgoView:
-    """What game vehicle ``gid`` knows: the vehicles whose links meet its own (SUMO units)."""
-    me = obs[gid]
-    h = here[gid]
-    found: dict[str, tuple[Encounter, Passage, float]] = {}
-    ahead, room, gap = math.inf, math.inf, math.inf
-    for mine in passages_ahead(tracks[gid].passages, h.s_m, h.reach_m, me.length_m):
-        if ahead == math.inf and mine.s_start_m > h.s_m:
-            # the next junction it has not entered: is there room beyond its exit? Only a slow
-            # vehicle that is already past the junction's start can block it (one still ahead on
-            # the approach is car-following's business, one driving on clears the way)
-            ahead = mine.s_start_m - h.s_m
-            to_start = mine.s_start_m - (h.s_m + me.length_m / 2)  # its front to the start
-            to_exit = mine.s_end_m - (h.s_m + me.length_m / 2)  # ... and to the exit
-            lead = world.leader(gid, to_exit + 2 * me.length_m + 10.0)
-            if lead is not None and lead[1] > to_start and lead[0] in obs \
-                    and obs[lead[0]].speed_mps < BLOCKING_SPEED_MPS:
-                room = lead[1] - to_exit
-        my_state = _state(world, signals, mine)
-        for occ in index.at(mine.link.junction):
-            oid = occ.vehicle_id
-            if oid == gid:
-                continue
-            olink = occ.passage.link
-            if olink.from_lane == mine.link.from_lane and olink is not mine.link:
-                # it left the ego's approach lane on another link: in the way until they part
-                other = obs[oid]
-                rear_past = -occ.to_start_m - other.length_m / 2
-                my_front = mine.s_start_m - (h.s_m + me.length_m / 2)
-                ahead_of_me = -occ.to_start_m > h.s_m - mine.s_start_m  # centre before mine
-                if ahead_of_me and rear_past < links.apart_after(mine.link, olink):
-                    gap = min(gap, my_front + rear_past)
-                continue
-            c = links.conflict(mine.link, olink)
-            if c is None:
-                continue
-            d_me = mine.s_start_m + c.s_a - h.s_m
-            prev = found.get(oid)
-            if prev is not None and prev[0].ego_distance_m <= d_me:
-                continue  # the nearest meeting with a vehicle is the one that matters
-            other = obs[oid]
-            o_state = _state(world, signals, occ.passage)
-            e = Encounter(oid, d_me, occ.to_start_m + c.s_b, other.speed_mps, c.angle_rad,
-                          other.length_m, other.width_m, True, _major(mine, my_state),
-                          _major(occ.passage, o_state), my_state, o_state,
-                          occ.to_start_m <= 0 or other.lane_id.startswith(":"),
-                          oid in games, mine.s_start_m <= h.s_m or me.lane_id.startswith(":"),
-                          oid not in games and world.keeps_right_of_way(oid),
-                          *(_declared(games[oid]) if oid in games else ("", "")),
-                          c.band_a, c.band_b)
-            found[oid] = (e, occ.passage, occ.to_start_m)
-    mutual = []
-    if len(found) > 1:
-        items = list(found.values())
-        for a in range(len(items)):
-            ea, pa, ta = items[a]
-            for b in range(a + 1, len(items)):
-                eb, pb, tb = items[b]
-                c = links.conflict(pa.link, pb.link)
-                if c is not None:
-                    mutual.append(MutualEncounter(ea.other_id, eb.other_id, ta + c.s_a,
-                                                  tb + c.s_b, c.angle_rad))
-    max_acc, max_dec = g.limits
-    v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
-    return EgoView(gid, me.speed_mps, me.length_m, me.width_m, scale, max_acc, max_dec,
-                   tuple(e for e, _, _ in found.values()), tuple(mutual), t, v_des, ahead, room,
-                   gap)
-
-
-def _declared(g: _Game) -> tuple[str, str]:
-    """What a game vehicle declares of itself: its role and its policy."""
-    return (g.spec.role if g.spec.role != "-" else "", g.policy.name)
-
-
 def _samples(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
-             here: dict[str, _Here], games: dict[str, _Game]) -> dict[str, VehicleSample]:
+             here: dict[str, _Here], games: dict[str, GameVehicle]) -> dict[str, VehicleSample]:
     out = {}
     for vid, o in obs.items():
         h = here.get(vid)

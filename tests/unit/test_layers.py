@@ -7,35 +7,51 @@ import fails here before it shows anywhere else.
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
+def readme_layers() -> dict[str, int]:
+    """Module prefix -> layer, in the README's order ("Where things live"): each line of its list
+    that starts at the margin names one layer's modules before its description; ``gt_plugin/*.py``
+    is every top-level module of gt_plugin not named on an earlier line, and analysis, which
+    reads result files, comes last."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index("Layers, each importing only those above it in this list")
+    block = text[text.index("```", start) + 3:]
+    block = block[:block.index("```")]
+    layers: dict[str, int] = {}
+    n = 0
+    for line in block.splitlines():
+        if not line or line[0].isspace():
+            continue
+        head = re.split(r"\s{2,}", line.strip())[0]
+        paths = [p.strip() for p in head.split(",") if p.strip().startswith("gt_plugin/")]
+        if not paths:
+            continue
+        for p in paths:
+            if p == "gt_plugin/*.py":
+                for f in sorted((ROOT / "gt_plugin").glob("*.py")):
+                    name = f"gt_plugin.{f.stem}"
+                    if f.stem != "__init__" and name not in layers:
+                        layers[name] = n
+            else:
+                layers[p.removesuffix("/").removesuffix(".py").replace("/", ".")] = n
+        n += 1
+    layers["gt_plugin"] = 0  # the package itself: it imports nothing
+    layers["analysis"] = n
+    return layers
+
+
 # module prefix -> layer; the longest matching prefix wins
-LAYERS = {
-    "gt_plugin": 0,
-    "gt_plugin.game": 0,
-    "gt_plugin.control": 1,
-    "gt_plugin.geometry": 2,
-    "gt_plugin.specs": 2,
-    "gt_plugin.scenario": 2,
-    "gt_plugin.data": 2,
-    "gt_plugin.measure": 3,
-    "gt_plugin.sumo": 4,
-    "gt_plugin.stages": 4,
-    "gt_plugin.cli": 5,
-    "gt_plugin.run": 5,
-    "gt_plugin.run_hil": 5,
-    "gt_plugin.run_qlabs": 5,
-    "gt_plugin.batch": 5,
-    "gt_plugin.jobs": 5,
-    "gt_plugin.outputs": 5,
-    "gt_plugin.paramsets": 2,
-    "gt_plugin.traffic": 5,
-    "analysis": 5,
-}
+LAYERS = readme_layers()
+# the README's order, as this test holds it (a change to one is a change to the other)
+ORDER = ["gt_plugin.game", "gt_plugin.control", "gt_plugin.geometry", "gt_plugin.specs",
+         "gt_plugin.perception", "gt_plugin.measure", "gt_plugin.sumo", "gt_plugin.stages",
+         "gt_plugin.run", "analysis"]
 SIMULATOR = ("libsumo", "traci", "sumolib", "sumo")
 
 
@@ -110,9 +126,27 @@ def test_only_the_port_talks_to_libsumo_and_only_the_sumo_package_reads_its_file
 
 
 @pytest.mark.parametrize("module", sorted(m for m in MODULES
-                                          if _layer(m) is not None and _layer(m) <= 2))
+                                          if _layer(m) is not None
+                                          and _layer(m) <= LAYERS["gt_plugin.perception"]))
 def test_the_pure_layers_import_no_simulator_no_qcar_and_no_pandas(module):
     for name in _imports(MODULES[module], module):
         top = name.split(".")[0]
         assert top not in SIMULATOR + ("hil_bridge", "pandas", "matplotlib"), \
             f"{module} imports {name}"
+
+
+def test_the_layers_are_the_readmes_in_its_order():
+    assert [LAYERS[m] for m in ORDER] == list(range(len(ORDER)))
+    assert LAYERS["gt_plugin.scenario"] == LAYERS["gt_plugin.paramsets"] == \
+        LAYERS["gt_plugin.specs"] == LAYERS["gt_plugin.data"]
+    assert LAYERS["gt_plugin.batch"] == LAYERS["gt_plugin.cli"] == LAYERS["gt_plugin.run"]
+
+
+def test_a_wrong_way_import_of_neighbouring_layers_fails():
+    """The coarser table let these through: a port-to-SUMO module importing a stage, geometry
+    importing the vehicle specs."""
+    for low, high in (("gt_plugin.sumo.loop", "gt_plugin.stages.ideal"),
+                      ("gt_plugin.geometry.paths", "gt_plugin.specs"),
+                      ("gt_plugin.measure.fleet", "gt_plugin.sumo.world"),
+                      ("gt_plugin.perception.views", "gt_plugin.measure.listener")):
+        assert _layer(high) > _layer(low), (low, high)

@@ -1,0 +1,323 @@
+"""Where an ego meets the others: the stage's geometry, behind one small interface.
+
+Pure. Each stage knows its paths in its own way, so each has a scene that answers one question,
+:meth:`Scene.look`: every vehicle whose path meets the ego's ahead (the nearest meeting with each,
+as a :class:`Meeting`), the conflicts among those vehicles, and what lies ahead of the ego.
+
+- :class:`LinkScene`: paths through a network's lanes and the links they take through junctions,
+  the vehicles indexed at the junctions they will use (:mod:`gt_plugin.geometry.junctions`); the
+  SUMO loop's scene;
+- :class:`PathScene`: every other vehicle's whole path, conflicts found between whole paths (a
+  QCar knows every car of the link and its route); the hil stage's;
+- :class:`PairScene`: two vehicles on straight lines through one conflict point; the ideal and
+  qlabs stages'.
+
+What the ego may use of a meeting (right of way, signals, who is inside, lane shapes) is decided
+by the stage's :class:`~gt_plugin.perception.knowledge.Knows` when the view is built, not here.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Mapping, NamedTuple, Protocol
+
+from gt_plugin.control import MutualEncounter
+from gt_plugin.geometry import ConflictCache, Path
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, passages_ahead
+from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
+
+__all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene", "PairScene",
+           "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
+
+BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
+
+
+class Meeting(NamedTuple):
+    """The nearest place where the ego's path meets another's (world units).
+
+    Attributes
+    ----------
+    other_id
+        The other vehicle.
+    ego_distance_m, other_distance_m
+        Each one's centre to the conflict point along its own path [m] (NaN: the other's state
+        is not known).
+    angle_rad
+        The angle between the two travel directions there [rad].
+    ego_band_m, other_band_m
+        Where the lanes' centrelines are close around the point (None: not measured).
+    ego_major, other_major
+        Each link's right of way (signal-aware), None where the scene has no network.
+    ego_signal, other_signal
+        Each link's signal state ('' where no light controls it).
+    ego_inside, other_inside
+        Each one has entered the junction.
+    """
+
+    other_id: str
+    ego_distance_m: float
+    other_distance_m: float
+    angle_rad: float
+    ego_band_m: tuple[float, float] | None = None
+    other_band_m: tuple[float, float] | None = None
+    ego_major: bool | None = None
+    other_major: bool | None = None
+    ego_signal: str = ""
+    other_signal: str = ""
+    ego_inside: bool = False
+    other_inside: bool = False
+
+
+class Look(NamedTuple):
+    """What an ego finds around it (world units).
+
+    Attributes
+    ----------
+    meetings
+        The nearest meeting with each vehicle whose path meets its own.
+    mutual
+        Conflicts between two of those vehicles.
+    junction_ahead_m, exit_room_m
+        Its centre to the start of the next junction it has not entered, and the free length
+        beyond that junction's exit before a slow vehicle ahead (inf: none).
+    diverging_gap_m
+        Its front to the rear of a vehicle that left its approach lane on another link and is
+        still in its way (inf: none).
+    """
+
+    meetings: tuple[Meeting, ...]
+    mutual: tuple[MutualEncounter, ...] = ()
+    junction_ahead_m: float = math.inf
+    exit_room_m: float = math.inf
+    diverging_gap_m: float = math.inf
+
+
+NOTHING_AHEAD = Look(())
+
+
+class Scene(Protocol):
+    """A stage's geometry for one step."""
+
+    knows: Knows
+
+    def sighting(self, vehicle_id: str) -> Sighting:
+        """What the ego knows of another vehicle."""
+        ...
+
+    def look(self, ego: EgoKnowledge) -> Look:
+        """The meetings of the ego's path with the others' ahead, and what lies ahead."""
+        ...
+
+
+class WorldReads(Protocol):
+    """What a network scene reads from the running world, on demand (each at most once a step
+    and lane or vehicle)."""
+
+    def link_states(self, from_lane: str) -> dict[str, str]:
+        """The signal state of each link leaving a lane (to lane -> SUMO's state letter)."""
+        ...
+
+    def leader(self, vehicle_id: str, range_m: float) -> tuple[str, float] | None:
+        """The vehicle ahead within ``range_m`` along the route and the gap to its rear."""
+        ...
+
+
+class LinkScene:
+    """Vehicles on paths through a network's lanes, indexed at the junctions they will use.
+
+    Parameters
+    ----------
+    knows
+        What the stage's vehicles know.
+    links
+        The links of the network's junctions and their conflicts.
+    index
+        This step's occupants of each junction.
+    passages
+        Each vehicle's passages through junctions, in path order.
+    sight
+        Every vehicle as the egos know it (None: not in the world); asked once a step a vehicle,
+        only for the vehicles a view needs.
+    reads
+        The world's signal states and leaders.
+    """
+
+    def __init__(self, knows: Knows, links: LinkTable, index: JunctionIndex,
+                 passages: Mapping[str, tuple[Passage, ...]],
+                 sight: Callable[[str], Sighting | None], reads: WorldReads) -> None:
+        self.knows = knows
+        self._links = links
+        self._index = index
+        self._passages = passages
+        self._sight = sight
+        self._seen: dict[str, Sighting | None] = {}
+        self._reads = reads
+        self._states: dict[str, dict[str, str]] = {}
+
+    def _get(self, vehicle_id: str) -> Sighting | None:
+        try:
+            return self._seen[vehicle_id]
+        except KeyError:
+            s = self._seen[vehicle_id] = self._sight(vehicle_id)
+            return s
+
+    def sighting(self, vehicle_id: str) -> Sighting:
+        s = self._get(vehicle_id)
+        if s is None:
+            raise KeyError(f"vehicle {vehicle_id!r} is not in this step's world")
+        return s
+
+    def _state(self, pas: Passage) -> str:
+        """The link's signal state ('' if no light controls it), read once a step a lane."""
+        link = pas.link
+        if not link.signalised:
+            return ""
+        states = self._states.get(link.from_lane)
+        if states is None:
+            states = self._states[link.from_lane] = self._reads.link_states(link.from_lane)
+        return states.get(link.to_lane, "")
+
+    def look(self, ego: EgoKnowledge) -> Look:
+        gid = ego.vehicle_id
+        s_me, half = ego.s_m, ego.length_m / 2
+        links, get = self._links, self._get
+        found: dict[str, tuple[Meeting, Passage, float]] = {}
+        ahead, room, gap = math.inf, math.inf, math.inf
+        for mine in passages_ahead(self._passages[gid], s_me, ego.reach_m, ego.length_m):
+            if ahead == math.inf and mine.s_start_m > s_me:
+                # the next junction it has not entered: is there room beyond its exit? Only a
+                # slow vehicle that is already past the junction's start can block it (one still
+                # ahead on the approach is car-following's business, one driving on clears it)
+                ahead = mine.s_start_m - s_me
+                to_start = mine.s_start_m - (s_me + half)  # its front to the start
+                to_exit = mine.s_end_m - (s_me + half)  # ... and to the exit
+                lead = self._reads.leader(gid, to_exit + 2 * ego.length_m + 10.0)
+                ahead_of_it = get(lead[0]) if lead is not None else None
+                if lead is not None and lead[1] > to_start and ahead_of_it is not None \
+                        and ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
+                    room = lead[1] - to_exit
+            my_state = self._state(mine)
+            for occ in self._index.at(mine.link.junction):
+                oid = occ.vehicle_id
+                if oid == gid:
+                    continue
+                olink = occ.passage.link
+                if olink.from_lane == mine.link.from_lane and olink is not mine.link:
+                    # it left the ego's approach lane on another link: in the way until they part
+                    other = self.sighting(oid)
+                    rear_past = -occ.to_start_m - other.length_m / 2
+                    my_front = mine.s_start_m - (s_me + half)
+                    ahead_of_me = -occ.to_start_m > s_me - mine.s_start_m  # centre before mine
+                    if ahead_of_me and rear_past < links.apart_after(mine.link, olink):
+                        gap = min(gap, my_front + rear_past)
+                    continue
+                c = links.conflict(mine.link, olink)
+                if c is None:
+                    continue
+                d_me = mine.s_start_m + c.s_a - s_me
+                prev = found.get(oid)
+                if prev is not None and prev[0].ego_distance_m <= d_me:
+                    continue  # the nearest meeting with a vehicle is the one that matters
+                o_state = self._state(occ.passage)
+                other = self.sighting(oid)
+                m = Meeting(oid, d_me, occ.to_start_m + c.s_b, c.angle_rad, c.band_a, c.band_b,
+                            my_state == "G" if mine.link.signalised else mine.link.major,
+                            o_state == "G" if olink.signalised else olink.major,
+                            my_state, o_state,
+                            mine.s_start_m <= s_me or ego.lane_id.startswith(":"),
+                            occ.to_start_m <= 0 or other.lane_id.startswith(":"))
+                found[oid] = (m, occ.passage, occ.to_start_m)
+        mutual = []
+        if len(found) > 1:
+            items = list(found.values())
+            for a in range(len(items)):
+                ma, pa, ta = items[a]
+                for b in range(a + 1, len(items)):
+                    mb, pb, tb = items[b]
+                    c = links.conflict(pa.link, pb.link)
+                    if c is not None:
+                        mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
+                                                      tb + c.s_b, c.angle_rad))
+        return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap)
+
+
+class PathScene:
+    """Every vehicle's whole path, and where two paths first cross (found once per pair of
+    paths); every other vehicle is seen, with or without a known state.
+
+    Parameters
+    ----------
+    knows
+        What the stage's vehicles know.
+    paths
+        Every vehicle's path, the ego's included.
+    sightings
+        Every other vehicle as the ego knows it (``s_m`` along its path).
+    conflicts
+        The cache of conflicts between paths (kept across steps).
+    """
+
+    def __init__(self, knows: Knows, paths: Mapping[str, Path],
+                 sightings: Mapping[str, Sighting], conflicts: ConflictCache) -> None:
+        self.knows = knows
+        self._paths = paths
+        self._sightings = sightings
+        self._conflicts = conflicts
+
+    def sighting(self, vehicle_id: str) -> Sighting:
+        return self._sightings[vehicle_id]
+
+    def look(self, ego: EgoKnowledge) -> Look:
+        gid = ego.vehicle_id
+        mine = self._paths[gid]
+        meetings = []
+        for oid, seen in self._sightings.items():
+            c = self._conflicts.get(gid, mine, oid, self._paths[oid])
+            if c is None:
+                continue
+            d_other = c.s_b - seen.s_m if seen.known else math.nan
+            meetings.append(Meeting(oid, c.s_a - ego.s_m, d_other, c.angle_rad))
+        mutual = []
+        known = [m for m in meetings if self._sightings[m.other_id].known]
+        for a in range(len(known)):
+            for b in range(a + 1, len(known)):
+                ia, ib = known[a].other_id, known[b].other_id
+                c = self._conflicts.get(ia, self._paths[ia], ib, self._paths[ib])
+                if c is not None:
+                    mutual.append(MutualEncounter(ia, ib, c.s_a - self._sightings[ia].s_m,
+                                                  c.s_b - self._sightings[ib].s_m, c.angle_rad))
+        return Look(tuple(meetings), tuple(mutual))
+
+
+class PairScene:
+    """Two vehicles on straight lines crossing at one point at an angle; each one's distance to
+    the point along its line [world m] (the ideal and qlabs stages).
+
+    Parameters
+    ----------
+    knows
+        What the stage's vehicles know.
+    angle_rad
+        The crossing angle.
+    distances
+        Each vehicle's distance to the point (the other's as the ego knows it).
+    sightings
+        Each vehicle as the other knows it.
+    """
+
+    def __init__(self, knows: Knows, angle_rad: float, distances: Mapping[str, float],
+                 sightings: Mapping[str, Sighting]) -> None:
+        self.knows = knows
+        self._angle = angle_rad
+        self._distances = distances
+        self._sightings = sightings
+
+    def sighting(self, vehicle_id: str) -> Sighting:
+        return self._sightings[vehicle_id]
+
+    def look(self, ego: EgoKnowledge) -> Look:
+        d = self._distances
+        return Look(tuple(Meeting(oid, d[ego.vehicle_id], d[oid], self._angle)
+                          for oid in self._sightings if oid != ego.vehicle_id))
+
+
