@@ -1,8 +1,49 @@
-"""Shared test settings."""
+"""Shared test settings, and the stand-ins of Quanser's software as a fixture."""
 
+import shutil
+import sys
+from pathlib import Path
+from types import ModuleType
+from typing import Iterator, NamedTuple
+
+import pytest
 from hypothesis import HealthCheck, settings
 
 # Deterministic property runs in CI; the "ci" profile is loaded by default.
 settings.register_profile("ci", derandomize=True, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("ci")
+
+
+STANDINS = Path(__file__).parent / "quanser_standins"
+_STANDIN_ROOTS = ("qvl", "pal", "quanser", "standin_world")
+
+
+class Standins(NamedTuple):
+    """Quanser's qvl and pal as the stand-ins of ``tests/quanser_standins`` (see its README)."""
+
+    world: ModuleType  # standin_world: the calls made, the clock, the models and actors
+    root: Path  # the fresh copy on sys.path
+
+
+def _forget_standins() -> None:
+    for name in [m for m in sys.modules if m.split(".")[0] in _STANDIN_ROOTS]:
+        del sys.modules[name]
+
+
+@pytest.fixture
+def quanser(tmp_path, monkeypatch) -> Iterator[Standins]:
+    """The stand-ins importable as qvl and pal (a fresh copy: pal writes its config beside it),
+    ``RTMODELS_DIR`` a fresh folder; every stand-in module forgotten before and after."""
+    root = tmp_path / "quanser"
+    shutil.copytree(STANDINS, root)
+    monkeypatch.syspath_prepend(str(root))
+    monkeypatch.setenv("RTMODELS_DIR", str(tmp_path / "rt_models"))
+    saved = {k: v for k, v in sys.modules.items() if k.split(".")[0] in _STANDIN_ROOTS}
+    _forget_standins()
+    import standin_world
+
+    standin_world.reset()
+    yield Standins(standin_world, root)
+    _forget_standins()
+    sys.modules.update(saved)

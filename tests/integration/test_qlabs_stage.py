@@ -1,7 +1,8 @@
 """The qlabs stage against stand-ins of Quanser's qvl and pal that record every call.
 
-No QLabs was run: the stand-ins (tests/integration/quanser_standins) follow the signatures of
-Quanser's own code and move the cars with simulated QCar 2 plants on a clock the test advances.
+No QLabs was run: the stand-ins (tests/quanser_standins, the ``quanser`` fixture of
+tests/conftest.py) follow the signatures of Quanser's own code and move the cars with simulated
+QCar 2 plants on a clock the test advances.
 """
 
 from __future__ import annotations
@@ -18,25 +19,8 @@ from gt_plugin.scenario import load_cases
 from hil_bridge import HilParams
 from tests.integration.helpers import ROOT
 
-STANDINS = Path(__file__).parent / "quanser_standins"
+STANDINS = ROOT / "tests" / "quanser_standins"
 CASES = {c.id: c for c in load_cases(scenario_path("paper_hardware"))}
-
-
-@pytest.fixture
-def quanser(tmp_path, monkeypatch):
-    """The stand-ins importable as qvl and pal (a fresh copy: pal writes its config beside it)."""
-    root = tmp_path / "quanser"
-    shutil.copytree(STANDINS, root)
-    monkeypatch.syspath_prepend(str(root))
-    monkeypatch.setenv("RTMODELS_DIR", str(tmp_path / "rt_models"))
-    for name in [m for m in sys.modules if m.split(".")[0] in ("qvl", "pal", "standin_world")]:
-        monkeypatch.delitem(sys.modules, name)
-    import standin_world
-
-    standin_world.reset()
-    yield standin_world, root
-    for name in [m for m in sys.modules if m.split(".")[0] in ("qvl", "pal", "standin_world")]:
-        del sys.modules[name]
 
 
 def _run(world, case_id: str, policy: str = "paper", seed: int = 0):
