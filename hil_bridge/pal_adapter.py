@@ -5,8 +5,15 @@ in the constructor only: importing ``hil_bridge`` never imports it. Clipping sta
 the adapter passes throttle and steering through unchanged, refusing only non-finite values, which
 pal's ``np.clip`` would pass on to the motor as NaN.
 
-pal's ``read()`` leaves numpy buffers (1-element arrays, views into its read buffers) in its
-attributes; the adapter mirrors them as plain floats, an int and copied arrays.
+pal's ``read()`` leaves numpy values in its attributes (scalars for the tach, current and voltage,
+a one-element array for the encoder, views into its read buffers for the IMU; before the first
+read, one-element arrays); the adapter mirrors them as plain floats, an int and copied arrays.
+
+pal never raises when its car is missing: ``QCar()`` catches the ``HILError`` of opening the HIL
+card, prints it and carries on with a card that is not valid, and ``read()``/``write()`` do the
+same on every call (``pal/products/qcar.py:91-94, :344-345, :419-420`` in Quanser's academic
+resources). The adapter asks pal's card (``card.is_valid()``, which pal itself checks before
+configuring it) and raises :class:`CardNotOpenError` instead of driving a car that is not there.
 
 ``import pal.products.qcar`` itself runs Quanser's configuration check, which on a machine that is
 not the car asks on stdin whether the virtual car is a QCar 1 or 2 (at every import in Quanser's
@@ -32,13 +39,27 @@ from hil_bridge import _checks
 from hil_bridge.constants import DEFAULT_FREQUENCY_HZ, DEFAULT_HIL_PORT, DEFAULT_PWM_LIMIT
 from hil_bridge.protocol import CarTerminatedError, ZeroOnExit
 
-__all__ = ["PalQCar2", "QCarUnavailableError"]
+__all__ = ["PalQCar2", "QCarUnavailableError", "CardNotOpenError"]
 
 _PAL_QCAR_MODULE = "pal.products.qcar"
 
 
 class QCarUnavailableError(RuntimeError):
     """Quanser's ``pal`` cannot be imported, or it found no QCar."""
+
+
+class CardNotOpenError(QCarUnavailableError):
+    """pal could not open the car's HIL card (for a virtual car: nothing serves its HIL port yet).
+
+    Attributes
+    ----------
+    hil_port
+        The port pal tried (None for the physical car's own card).
+    """
+
+    def __init__(self, message: str, hil_port: int | None) -> None:
+        super().__init__(message)
+        self.hil_port = hil_port
 
 
 @contextlib.contextmanager
@@ -132,6 +153,8 @@ class PalQCar2(ZeroOnExit):
     ------
     QCarUnavailableError
         If ``pal.products.qcar`` cannot be imported, or pal reports that it found no QCar.
+    CardNotOpenError
+        If pal could not open the car's HIL card (it prints why and would carry on).
     """
 
     def __init__(self, *, read_mode: int = 0, frequency_hz: float = DEFAULT_FREQUENCY_HZ,
@@ -147,6 +170,14 @@ class PalQCar2(ZeroOnExit):
         # carType 0; fail here rather than with an AttributeError on the first write.
         if getattr(self._car, "carType", None) == 0:
             raise QCarUnavailableError("Quanser's pal found no QCar (carType 0 in qcar_config.json)")
+        card = getattr(self._car, "card", None)
+        if card is not None and not card.is_valid():
+            physical = bool(getattr(self._car, "hardware", False))
+            where = "the car's own HIL card" if physical else f"HIL port {hil_port}"
+            raise CardNotOpenError(
+                f"Quanser's pal could not open {where} (pal printed why"
+                + ("" if physical else "; no real-time model serves that port") + ")",
+                None if physical else hil_port)
         self._pwm_limit = float(pwm_limit)
         self._terminated = False
         self.motorTach: float = 0.0

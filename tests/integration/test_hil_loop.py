@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+import io
 import math
 import sys
-import types
 from pathlib import Path
 
 
@@ -136,43 +136,22 @@ def test_3a_collides_through_estimation_error_and_not_without_it(tmp_path):
     assert all(m.outcome == "deadlock" for m in exact)
 
 
-def test_the_same_loop_drives_quanser_pal_car(tmp_path, monkeypatch):
-    """A fake of Quanser's pal module: the loop talks to it through PalQCar2, as to a real car."""
-    calls: list[tuple] = []
-
-    class FakeQCar:
-        def __init__(self, readMode=0, frequency=500, pwmLimit=0.3, steeringBias=0,
-                     hilPort=18960):
-            calls.append(("init", pwmLimit))
-            self.carType = 2
-            self.motorTach, self.motorEncoder = 0.0, [0]
-            self.gyroscope, self.accelerometer = [0.0] * 3, [0.0] * 3
-            self.motorCurrent, self.batteryVoltage = 0.0, 12.0
-
-        def read(self):
-            calls.append(("read",))
-
-        def write(self, throttle, steering, LEDs=None):
-            calls.append(("write", throttle, steering))
-
-        def terminate(self):
-            calls.append(("terminate",))
-
-    pal = types.ModuleType("pal")
-    products = types.ModuleType("pal.products")
-    qcar = types.ModuleType("pal.products.qcar")
-    qcar.QCar = FakeQCar
-    pal.products, products.qcar = products, qcar
-    for name, mod in (("pal", pal), ("pal.products", products), ("pal.products.qcar", qcar)):
-        monkeypatch.setitem(sys.modules, name, mod)
+def test_the_same_loop_drives_quanser_pal_car(tmp_path, quanser, monkeypatch):
+    """The stand-in of Quanser's pal (tests/quanser_standins): the loop talks to it through
+    PalQCar2, as to a real car, on a real-time model serving pal's default HIL port."""
+    world = quanser.world
+    world.serve(18960, world.PlantModel(0, 18960))
+    monkeypatch.setattr(sys, "stdin", io.StringIO("2\n"))  # pal's question, at its import
     cfg = _case_files("4A", tmp_path)
     sumo_binary_env()
-    world = SumoWorld(cfg, ["--no-warnings", "true"])
+    sumo = SumoWorld(cfg, ["--no-warnings", "true"])
     try:
-        run = run_hil(world, HilParams(), 0, 2.0, make_car=lambda vid, s: PalQCar2())
+        run = run_hil(sumo, HilParams(), 0, 2.0, make_car=lambda vid, s: PalQCar2())
     finally:
-        world.close()
+        sumo.close()
+    calls = [c for c in world.CALLS if c[0] in ("QCar", "write", "terminate")]
     writes = [c for c in calls if c[0] == "write"]
-    assert calls[0] == ("init", 0.3) and len(writes) > 150  # ~100 Hz for 2 s
-    assert writes[-1] == ("write", 0.0, 0.0) and calls[-1] == ("terminate",)
+    assert calls[0] == ("QCar", 0, 500.0, 0.3, 0.0, 18960) and len(writes) > 150  # ~100 Hz, 2 s
+    # the loop's zero command, then pal's own as it closes the card
+    assert calls[-3:] == [("write", 0.0, 0.0, None), ("write", 0, 0, [0] * 16), ("terminate",)]
     assert run.cars[0].vehicle == "ego" and run.cars[0].control_steps > 150

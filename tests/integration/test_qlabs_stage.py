@@ -61,7 +61,7 @@ def test_the_scene_is_built_through_qvl_and_the_cars_driven_through_pal(quanser)
     tail = [n for n in names if n not in ("write",)][-6:]
     assert tail == ["terminate", "terminate", "terminate_real_time_model",
                     "terminate_real_time_model", "destroy_all_spawned_actors", "close"]
-    assert ("write", 0.0, 0.0) in calls[-8:]
+    assert ("write", 0.0, 0.0, None) in calls[-12:]
     m = r.metrics
     assert m.outcome == "ego_first" and not m.collision  # 2A: the leader proceeds, as on the car
     assert m.ego_latency.decisions > 1000
@@ -119,6 +119,7 @@ def test_the_run_command_with_the_standins_in_real_time(tmp_path):
                         str(trace)], capture_output=True, text=True, cwd=ROOT, timeout=300,
                        env=env, stdin=subprocess.DEVNULL)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith("qlabs: case 4A, policy paper: obstacle_first (paper: ")
+    # the result is the last line (pal prints its own lines before it, as Quanser's does)
+    assert r.stdout.splitlines()[-1].startswith("qlabs: case 4A, policy paper: obstacle_first ")
     assert trace.read_text().splitlines()[0] == ",".join(__import__(
         "gt_plugin.measure.trace", fromlist=["TRACE_COLUMNS"]).TRACE_COLUMNS)

@@ -10,7 +10,7 @@ class QLabsRealTime:
         W.CALLS.append(("start_real_time_model", modelName, actorNumber, uriPort,
                         additionalArguments))
         port = int(re.search(r"-uri_hil tcpip://localhost:(\d+)", additionalArguments).group(1))
-        W.PORTS[port] = actorNumber
+        W.serve(port, W.PlantModel(actorNumber, port))
         W.ACTORS[actorNumber]["hil"] = port
         return "quarc_run ..."
 
