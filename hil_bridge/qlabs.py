@@ -7,11 +7,16 @@ and ``quanser/Quanser_Academic_Resources``, ``python/qvl``):
   (fixed in qvl) and returns whether it did; ``destroy_all_spawned_actors()``; ``close()``;
 - ``qvl.qcar2.QLabsQCar2(qlabs)`` is the QCar 2 actor (class 161):
   ``spawn_id(actorNumber, location, rotation, scale, configuration, waitForConfirmation)`` returns
-  0 on success; locations are in full-scale units (QCar metres times 10) and a scale of 0.1 is a
-  physical QCar's size; ``get_world_transform()`` returns ``(status, location, rotation, scale)``;
+  0 on success, a scale of 0.1 being a physical QCar's size; ``get_world_transform()`` returns
+  ``(status, location, rotation, scale)``;
   ``set_velocity_and_request_state(forward, turn, headlights, left, right, brake, reverse)`` drives
-  an actor with no real-time model at a full-scale speed (QCar m/s times 10);
-  ``possess(camera)`` puts QLabs' view on it;
+  an actor with no real-time model; ``possess(camera)`` puts QLabs' view on it;
+- units (:data:`WORLD_UNITS_PER_QCAR_M`, the one place): a 0.1-scale QCar 2 is placed, read back
+  and driven in physical metres, as Quanser's own 0.1-scale example places one
+  (``tutorials/multiagent_tutorial.py:65-75``: a 0.1-scale QCar 2 at ``[-.5, 0, 0]`` beside a
+  scale-1 QBot Platform at ``[.15, -.3, 0]``) and as its Studio is measured (15 m x 14 m, QCars
+  at scale 0.1); the "multiply physical QCar locations by 10" of ``qcar2.py``'s docstrings is for
+  a scale-1 car, a full-size automobile (``qcar2_library.rst``). See docs/qlabs.md, "Units";
 - a QCar 2 driven through ``pal`` needs its real-time model:
   ``qvl.real_time.QLabsRealTime().start_real_time_model(model, actorNumber, uriPort=...,
   additionalArguments="-uri_hil tcpip://localhost:PORT ...")``, the model
@@ -33,10 +38,14 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = ["QLabsUnavailableError", "QLabsScene", "CarPorts", "car_ports", "require_quanser",
-           "QLABS_PORT", "QLABS_SCALE"]
+           "QLABS_PORT", "WORLD_UNITS_PER_QCAR_M"]
 
 QLABS_PORT = 18000  # fixed in qvl's QuanserInteractiveLabs.open
-QLABS_SCALE = 10.0  # QLabs locations and speeds are full-scale: QCar metres times 10
+# QLabs world units per metre of the physical QCar, for a car spawned at scale 0.1: 1, as in
+# Quanser's 0.1-scale example (tutorials/multiagent_tutorial.py:65-75; docs/qlabs.md, "Units").
+# Speeds sent to an actor with no model use it too (an inference: no Quanser example drives a
+# 0.1-scale actor by speed).
+WORLD_UNITS_PER_QCAR_M = 1.0
 _FIRST_PORT = 18800  # qvl.multi_agent: a counter from 18799, incremented before each use
 _FIRST_URI_PORT = 17011  # qvl.multi_agent: 17010 + 1 per car
 _PORTS_PER_CAR = 10  # hil, video0..3, video3d, lidar, gps, lidar ideal, led
@@ -160,9 +169,9 @@ class QLabsScene:
         """Spawn a 0.1-scale QCar 2 at (x, y) [QCar metres from the origin], heading [rad]."""
         car = self._qcar2.QLabsQCar2(self._qlabs)
         ox, oy = self.origin_m
-        status = car.spawn_id(actor_number, [(ox + x_m) * QLABS_SCALE, (oy + y_m) * QLABS_SCALE,
-                                             0.0], [0.0, 0.0, heading_rad], [0.1, 0.1, 0.1], 0,
-                              True)
+        k = WORLD_UNITS_PER_QCAR_M
+        status = car.spawn_id(actor_number, [(ox + x_m) * k, (oy + y_m) * k, 0.0],
+                              [0.0, 0.0, heading_rad], [0.1, 0.1, 0.1], 0, True)
         if status != 0:
             raise QLabsUnavailableError(f"QLabs refused to spawn QCar 2 number {actor_number} "
                                         f"(spawn_id status {status})")
@@ -187,7 +196,7 @@ class QLabsScene:
     def drive(self, actor_number: int, speed_mps: float) -> None:
         """Drive a car that has no model straight at ``speed_mps`` [QCar m/s]."""
         self._cars[actor_number].set_velocity_and_request_state(
-            speed_mps * QLABS_SCALE, 0.0, False, False, False, speed_mps <= 0.0, False)
+            speed_mps * WORLD_UNITS_PER_QCAR_M, 0.0, False, False, False, speed_mps <= 0.0, False)
 
     def pose(self, actor_number: int) -> tuple[float, float, float]:
         """A car's (x, y) [QCar metres from the origin] and heading [rad], as QLabs has it."""
@@ -195,7 +204,8 @@ class QLabsScene:
         if not status:
             raise QLabsUnavailableError(f"QLabs did not report QCar 2 number {actor_number}")
         ox, oy = self.origin_m
-        return loc[0] / QLABS_SCALE - ox, loc[1] / QLABS_SCALE - oy, float(rot[2])
+        k = WORLD_UNITS_PER_QCAR_M
+        return loc[0] / k - ox, loc[1] / k - oy, float(rot[2])
 
     def watch(self, actor_number: int) -> None:
         """Put QLabs' view on a car (its trailing camera)."""

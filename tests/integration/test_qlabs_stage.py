@@ -39,11 +39,11 @@ def test_the_scene_is_built_through_qvl_and_the_cars_driven_through_pal(quanser)
     assert ("open", "localhost", 10.0) in calls and names.count("destroy_all_spawned_actors") == 2
     spawns = [c for c in calls if c[0] == "spawn_id"]
     case = CASES["2A"]
-    # full-scale units (QCar metres x 10), a physical QCar's size, on the x axis and at 90 degrees
-    assert spawns[0][1:] == (0, [-case.ego.distance_m * 10, 0.0, 0.0], [0.0, 0.0, 0.0],
+    # a physical QCar's size, on the x axis and at 90 degrees, in physical metres (the units test)
+    assert spawns[0][1:] == (0, [-case.ego.distance_m, 0.0, 0.0], [0.0, 0.0, 0.0],
                              [0.1, 0.1, 0.1], 0, True)
     assert spawns[1][1] == 1 and spawns[1][2][0] == pytest.approx(0.0, abs=1e-9)
-    assert spawns[1][2][1] == pytest.approx(-case.obstacle.distance_m * 10)
+    assert spawns[1][2][1] == pytest.approx(-case.obstacle.distance_m)
     models = [c for c in calls if c[0] == "start_real_time_model"]
     assert [m[2] for m in models] == [0, 1]  # one model per game car, each its own ports
     assert "-uri_hil tcpip://localhost:18800" in models[0][4]
@@ -71,6 +71,24 @@ def world_rt(root: Path) -> Path:
     return root.parent / "rt_models"
 
 
+def test_the_cars_are_placed_and_read_back_in_physical_metres(quanser):
+    # Quanser's own 0.1-scale example places a 0.1-scale QCar 2 in physical metres
+    # (Quanser_Interactive_Labs_Resources tutorials/multiagent_tutorial.py:65-75): the case's
+    # 1.0 m approach is 1.0 in QLabs, not the 10.0 of qcar2.py's "multiply by 10"
+    world, _ = quanser
+    case = CASES["2A"]
+    r = _run(world, "2A")
+    spawns = {c[1]: c[2] for c in world.CALLS if c[0] == "spawn_id"}
+    assert case.ego.distance_m == case.obstacle.distance_m == 1.0
+    assert spawns[0] == [-1.0, 0.0, 0.0] and spawns[1] == pytest.approx([0.0, -1.0, 0.0])
+    # read back: the distances the trace records from QLabs' poses are each car's true motion
+    for name, port in (("ego", 18800), ("obstacle", 18810)):
+        plant = world.SERVERS[port].model.plant
+        last = [row for row in r.trace if row.vehicle == name][-1]
+        assert last.distance_m == pytest.approx(1.0 - plant.true_position_m, abs=1e-9)
+    assert world.SERVERS[18800].model.plant.true_position_m > 1.0  # 2A: the ego went through
+
+
 def test_a_scripted_obstacle_is_driven_by_speed_commands(quanser):
     world, _ = quanser
     r = _run(world, "4A")
@@ -78,7 +96,7 @@ def test_a_scripted_obstacle_is_driven_by_speed_commands(quanser):
     assert [m[2] for m in models] == [0]  # only the game car has a model
     speeds = [c[2] for c in world.CALLS if c[0] == "set_velocity_and_request_state"]
     obstacle = CASES["4A"].obstacle
-    assert speeds and speeds[0] == pytest.approx(obstacle.speed_mps * 10)
+    assert speeds and speeds[0] == pytest.approx(obstacle.speed_mps)  # physical m/s
     assert r.metrics.outcome == "obstacle_first" and not r.metrics.collision
 
 

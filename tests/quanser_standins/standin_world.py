@@ -13,6 +13,12 @@ from dataclasses import dataclass
 
 from hil_bridge import SimulatedQCar2
 
+# How the stand-in QLabs places a 0.1-scale QCar 2, stated here on its own (not taken from the
+# project's hil_bridge.qlabs, so that a test fails if either side changes): one world unit is a
+# metre of the physical car, as in Quanser's 0.1-scale example (Quanser_Interactive_Labs_Resources,
+# tutorials/multiagent_tutorial.py:65-75). A speed command moves an actor that many units a second.
+WORLD_UNITS_PER_M = 1.0
+
 WALL = [True]  # move with the wall clock (a command-line run); a test that drives the clock: False
 _LAST = [time.perf_counter()]
 CALLS: list[tuple] = []
@@ -108,7 +114,7 @@ def pose(number: int) -> tuple[list[float], list[float]]:
     progress = a["progress"]
     model = server(a["hil"]) if a.get("hil") is not None else None
     if isinstance(model, PlantModel):
-        progress = model.plant.true_position_m * 10.0  # QLabs units: QCar m x 10
+        progress = model.plant.true_position_m * WORLD_UNITS_PER_M
     x0, y0, _ = a["location"]
     yaw = a["rotation"][2]
     return [x0 + progress * math.cos(yaw), y0 + progress * math.sin(yaw), 0.0], list(a["rotation"])
