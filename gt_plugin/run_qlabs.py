@@ -1,8 +1,11 @@
 """``python -m gt_plugin.run_qlabs [SCENARIOS] --case ID``: one case on virtual QCar 2s in QLabs.
 
 The paper's second stage (Quanser Interactive Labs, through Quanser's ``qvl`` and ``pal``; see
-:mod:`gt_plugin.stages.qlabs`). Start QLabs and open a world first; the case runs in real time.
-Exit codes: 0 done, 2 bad input or Quanser's software missing (one line on stderr).
+:mod:`gt_plugin.stages.qlabs` and docs/qlabs.md). Start QLabs and open a world first; the case
+runs in real time. Exit codes: 0 done; 2 bad input, Quanser's software missing, or a car that does
+not respond (its model not started, its HIL card not opened, no motion under its commands), after
+the cars are stopped: one line on stderr naming what, for a car its name and HIL port. Quanser's
+own lines (pal's, qvl's) go to stdout before the result line.
 """
 
 from __future__ import annotations

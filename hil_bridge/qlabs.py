@@ -18,12 +18,19 @@ and ``quanser/Quanser_Academic_Resources``, ``python/qvl``):
   at scale 0.1); the "multiply physical QCar locations by 10" of ``qcar2.py``'s docstrings is for
   a scale-1 car, a full-size automobile (``qcar2_library.rst``). See docs/qlabs.md, "Units";
 - a QCar 2 driven through ``pal`` needs its real-time model:
-  ``qvl.real_time.QLabsRealTime().start_real_time_model(model, actorNumber, uriPort=...,
-  additionalArguments="-uri_hil tcpip://localhost:PORT ...")``, the model
-  ``$RTMODELS_DIR/QCar2/QCar2_Workspace_studio`` for a 0.1-scale car; each car gets a block of ten
-  ports for its HIL card, cameras, lidar, GPS and LEDs, as ``qvl.multi_agent`` assigns them (from
-  18800, ten per car; its model's URI port from 17011), and ``pal``'s QCar connects to its HIL
-  port (``hilPort``, 18960 for a single car by default).
+  ``qvl.real_time.QLabsRealTime().start_real_time_model(model, actorNumber, QLabsHostName=...,
+  uriPort=..., additionalArguments="-uri_hil tcpip://localhost:PORT ...")``, the model
+  ``$RTMODELS_DIR/QCar2/QCar2_Workspace_studio`` for a 0.1-scale car. As ``qvl.multi_agent``
+  does, each car gets its own copy of that model, named by its actor number
+  (``QCar2_Workspace_studio0``, ...), because ``terminate_real_time_model`` stops a model by name,
+  and a block of ten ports for its HIL card, cameras, lidar, GPS and LEDs (from 18800, ten per car;
+  its model's URI port from 17011); ``pal``'s QCar connects to its HIL port (``hilPort``, 18960
+  for a single car by default). The model runs on this machine and finds QLabs at
+  ``QLabsHostName`` (the scene's host);
+- Quanser's code fails quietly: ``start_real_time_model`` returns None (after printing a line) on a
+  platform it does not support, and its command's exit status is never read; pal prints its HIL
+  errors and carries on. :class:`ResponseWatch` and ``PalQCar2``'s card check turn that into one
+  :class:`CarNotRespondingError` (the limits in :class:`ResponseChecks`).
 
 Neither ``qvl`` nor ``pal`` is on PyPI (they come with Quanser's installers and repositories):
 they are imported here, lazily, and their absence is one clear :class:`QLabsUnavailableError`.
@@ -31,14 +38,24 @@ they are imported here, lazily, and their absence is one clear :class:`QLabsUnav
 
 from __future__ import annotations
 
+import glob
 import importlib
 import importlib.util
 import os
+import shutil
+import sys
+import tempfile
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["QLabsUnavailableError", "QLabsScene", "CarPorts", "car_ports", "require_quanser",
-           "QLABS_PORT", "WORLD_UNITS_PER_QCAR_M"]
+import numpy as np
+import numpy.typing as npt
+
+from hil_bridge.protocol import QCar2, ZeroOnExit
+
+__all__ = ["QLabsUnavailableError", "CarNotRespondingError", "QLabsScene", "CarPorts", "car_ports",
+           "require_quanser", "ResponseChecks", "ResponseWatch", "CommandedQCar", "QLABS_PORT",
+           "WORLD_UNITS_PER_QCAR_M"]
 
 QLABS_PORT = 18000  # fixed in qvl's QuanserInteractiveLabs.open
 # QLabs world units per metre of the physical QCar, for a car spawned at scale 0.1: 1, as in
@@ -56,6 +73,183 @@ _WHERE = ("Quanser's qvl comes with Quanser Interactive Labs (not on PyPI): "
 
 class QLabsUnavailableError(RuntimeError):
     """QLabs, qvl or a part of the virtual car cannot be reached; the message is one line."""
+
+
+class CarNotRespondingError(QLabsUnavailableError):
+    """A virtual car that does not answer: its model did not start, pal could not open its HIL
+    card, or it did not move under its commands. The message names the car and its port.
+
+    Parameters
+    ----------
+    car
+        The car's name (``ego``, ``obstacle``).
+    actor
+        Its QLabs actor number.
+    port
+        Its model's HIL port; None for a car with no model (driven by speed commands).
+    why
+        What was seen.
+    """
+
+    def __init__(self, car: str, actor: int, port: int | None, why: str) -> None:
+        where = f"HIL port {port}" if port is not None else "no model, speed commands"
+        super().__init__(f"{car} (QCar 2 actor {actor}, {where}) does not respond: {why}")
+        self.car = car
+        self.port = port
+
+
+@dataclass(frozen=True)
+class ResponseChecks:
+    """When a virtual car counts as not responding.
+
+    Attributes
+    ----------
+    open_s
+        How long a started model has to serve its HIL port, pal's attempts to open the card
+        repeated meanwhile [s]. 10: ``start_real_time_model`` on Windows returns before the model
+        runs (``start "..." quarc_run``), and Quanser's examples open the car by hand afterwards.
+    retry_s
+        Between two of those attempts [s] (pal prints a line for each that fails).
+    bound_s
+        Commanded time a car may stand still: its odometry must move ``min_motion_m`` before its
+        commands have asked it to move for this long in all [s]. 2: the simulated QCar 2 moves
+        1 mm within 0.1 s of the first such command; in the paper's cases the speed loop winds a
+        standing car's throttle up by about 0.025 a second, so 2 s still lets through a car that
+        starts only at 0.05 throttle, a sixth of pwmLimit, and fires 2.3 s into a 20 s case.
+    min_throttle
+        The throttle [-] that counts as a command to move: 0.01, the simulated drivetrain's dead
+        band (below it the simulated car does not move either).
+    min_speed_mps
+        Likewise for a car with no model: a commanded speed [QCar m/s].
+    min_motion_m
+        The motion that counts as a response [QCar m]: 1 mm, about 146 encoder counts, well above
+        a settling car's jitter and far below a commanded car's first tenth of a second.
+    """
+
+    open_s: float = 10.0
+    retry_s: float = 1.0
+    bound_s: float = 2.0
+    min_throttle: float = 0.01
+    min_speed_mps: float = 0.01
+    min_motion_m: float = 0.001
+
+    def __post_init__(self) -> None:
+        for name in ("open_s", "retry_s", "bound_s", "min_throttle", "min_speed_mps",
+                     "min_motion_m"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"ResponseChecks.{name} must be a finite number > 0, got {v!r}")
+
+
+class ResponseWatch:
+    """Whether one car answers its commands, from the start until it first moves.
+
+    Only the start is watched: a car that moved once and is later held (by the other car, after a
+    collision) is not a missing model.
+
+    Parameters
+    ----------
+    car, actor, port
+        As :class:`CarNotRespondingError` names them.
+    checks
+        The limits.
+    """
+
+    def __init__(self, car: str, actor: int, port: int | None,
+                 checks: ResponseChecks = ResponseChecks()) -> None:
+        self.car, self.actor, self.port = car, actor, port
+        self.checks = checks
+        self.moved = False
+        self.pushed_s = 0.0  # commanded time without motion so far
+        self._last_t: float | None = None
+
+    def update(self, time_s: float, command: float, progress_m: float) -> None:
+        """One sample: the command in force since the last sample (the last throttle written [-]
+        for a car with a model, the last speed sent [QCar m/s] without), and the car's progress
+        since the start [QCar m].
+
+        Raises
+        ------
+        CarNotRespondingError
+            Once the car has been commanded for ``bound_s`` without moving ``min_motion_m``.
+        """
+        if self.moved:
+            return
+        c = self.checks
+        if abs(progress_m) >= c.min_motion_m:
+            self.moved = True
+            return
+        threshold = c.min_throttle if self.port is not None else c.min_speed_mps
+        if self._last_t is not None and command >= threshold:
+            self.pushed_s += time_s - self._last_t
+        self._last_t = time_s
+        if self.pushed_s >= c.bound_s - 1e-9:
+            if self.port is not None:
+                why = (f"its odometry moved less than {c.min_motion_m * 1000:g} mm in "
+                       f"{c.bound_s:g} s of throttle >= {c.min_throttle:g} (does its real-time "
+                       "model reach QLabs and this actor?)")
+            else:
+                why = (f"QLabs moved it less than {c.min_motion_m * 1000:g} mm in {c.bound_s:g} s "
+                       f"of speed commands >= {c.min_speed_mps:g} m/s")
+            raise CarNotRespondingError(self.car, self.actor, self.port, why)
+
+
+class CommandedQCar(ZeroOnExit):
+    """A :class:`~hil_bridge.protocol.QCar2` that remembers the last throttle written to it (what
+    :class:`ResponseWatch` asks of a car with a model); everything else passes through."""
+
+    def __init__(self, car: QCar2) -> None:
+        self.car = car
+        self.last_throttle = 0.0
+
+    @property
+    def motorTach(self) -> float:
+        """The car's, from its last read [m/s]."""
+        return self.car.motorTach
+
+    @property
+    def motorEncoder(self) -> int:
+        """The car's, from its last read [counts]."""
+        return self.car.motorEncoder
+
+    @property
+    def gyroscope(self) -> npt.NDArray[np.float64]:
+        """The car's, from its last read [rad/s]."""
+        return self.car.gyroscope
+
+    @property
+    def accelerometer(self) -> npt.NDArray[np.float64]:
+        """The car's, from its last read [m/s^2]."""
+        return self.car.accelerometer
+
+    @property
+    def motorCurrent(self) -> float:
+        """The car's, from its last read [A]."""
+        return self.car.motorCurrent
+
+    @property
+    def batteryVoltage(self) -> float:
+        """The car's, from its last read [V]."""
+        return self.car.batteryVoltage
+
+    @property
+    def pwmLimit(self) -> float:
+        """The car's throttle clip [-]."""
+        return self.car.pwmLimit
+
+    def read(self) -> None:
+        """The car's ``read()``."""
+        self.car.read()
+
+    def write(self, throttle: float, steering: float,
+              LEDs: npt.ArrayLike | None = None) -> None:  # noqa: N803 (Quanser's name)
+        """The car's ``write()``; the throttle is kept once written."""
+        self.car.write(throttle, steering, LEDs)
+        self.last_throttle = float(throttle)
+
+    def terminate(self) -> None:
+        """The car's ``terminate()``."""
+        self.car.terminate()
 
 
 @dataclass(frozen=True)
@@ -145,6 +339,7 @@ class QLabsScene:
         self._qcar2: Any = None  # qvl.qcar2, once open
         self._cars: dict[int, Any] = {}
         self._models: list[str] = []
+        self._copies: str | None = None  # the folder of the per-car model copies
         self._rt: Any = None
 
     def open(self) -> None:
@@ -177,19 +372,47 @@ class QLabsScene:
                                         f"(spawn_id status {status})")
         self._cars[actor_number] = car
 
-    def start_model(self, actor_number: int, index: int) -> CarPorts:
+    def start_model(self, actor_number: int, index: int, car: str = "") -> CarPorts:
         """Start the real-time model that gives spawned car ``actor_number`` its HIL card, on the
-        ports of car ``index``; returns them (its HIL port is what ``pal`` connects to)."""
+        ports of car ``index``; returns them (its HIL port is what ``pal`` connects to).
+
+        The model is a copy of ``$RTMODELS_DIR/QCar2/QCar2_Workspace_studio`` (each of its
+        platform builds) named for this car, ``QCar2_Workspace_studio<actor>``, as Quanser's
+        ``MultiAgent`` copies it, in a folder of this scene's own that :meth:`close` removes; it
+        finds QLabs at this scene's host.
+
+        Raises
+        ------
+        QLabsUnavailableError
+            Without ``RTMODELS_DIR`` or the model in it.
+        CarNotRespondingError
+            If qvl returns None for the start (it prints why: a platform it cannot run models on).
+        """
         root = os.environ.get("RTMODELS_DIR")
         if not root:
             raise QLabsUnavailableError("RTMODELS_DIR is not set: it names the folder of "
                                         "Quanser's real-time models (Quanser's installer sets it)")
+        base = os.path.join(root, *_RT_MODEL)
+        builds = sorted(glob.glob(glob.escape(base) + ".rt-*"))
+        if not builds:
+            raise QLabsUnavailableError(f"there is no {base}.rt-* (the 0.1-scale QCar 2's "
+                                        "real-time model, in Quanser's RTMODELS_DIR)")
         if self._rt is None:
             self._rt = _import("qvl.real_time").QLabsRealTime()
+        if self._copies is None:
+            self._copies = tempfile.mkdtemp(prefix="gt_sumo_qlabs_models_")
+        model = os.path.join(self._copies, f"{_RT_MODEL[1]}{actor_number}")
+        for build in builds:
+            shutil.copyfile(build, model + build[len(base):])
         ports = car_ports(index)
-        model = os.path.join(root, *_RT_MODEL)
-        self._rt.start_real_time_model(model, actorNumber=actor_number, uriPort=ports.uri,
-                                       additionalArguments=ports.model_arguments())
+        command = self._rt.start_real_time_model(model, actorNumber=actor_number,
+                                                 QLabsHostName=self.host, uriPort=ports.uri,
+                                                 additionalArguments=ports.model_arguments())
+        if command is None:
+            raise CarNotRespondingError(
+                car or f"car {index}", actor_number, ports.hil,
+                "qvl's start_real_time_model returned None for its model (qvl printed why: it "
+                "cannot run QLabs' real-time models on this platform)")
         self._models.append(model)
         return ports
 
@@ -212,11 +435,14 @@ class QLabsScene:
         self._cars[actor_number].possess(7)  # QLabsQCar2.CAMERA_TRAILING
 
     def close(self) -> None:
-        """Stop the models, remove the actors, disconnect (whatever happened before)."""
+        """Stop the models by name, remove their copies and the actors, disconnect (whatever
+        happened before). A model qvl could not stop is named on stderr."""
+        unstopped: list[str] = []
         try:
             if self._rt is not None:
                 for model in self._models:
-                    self._rt.terminate_real_time_model(model)
+                    if self._rt.terminate_real_time_model(model) is None:
+                        unstopped.append(model)
             if self._qlabs is not None:
                 self._qlabs.destroy_all_spawned_actors()
         finally:
@@ -225,4 +451,10 @@ class QLabsScene:
             self._qlabs = None
             self._cars.clear()
             self._models.clear()
-
+            if self._copies is not None:
+                shutil.rmtree(self._copies, ignore_errors=True)
+                self._copies = None
+            for model in unstopped:
+                print(f"warning: qvl could not stop the real-time model {os.path.basename(model)} "
+                      "(terminate_real_time_model returned None): stop it with quarc_run -q",
+                      file=sys.stderr)

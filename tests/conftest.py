@@ -24,6 +24,16 @@ class Standins(NamedTuple):
 
     world: ModuleType  # standin_world: the calls made, the clock, the models and actors
     root: Path  # the fresh copy on sys.path
+    rt_models: Path  # RTMODELS_DIR, holding the 0.1-scale QCar 2's model as Quanser ships it
+
+
+def stand_in_rt_models(folder: Path) -> Path:
+    """A folder laid out as Quanser's RTMODELS_DIR for the qlabs stage: the 0.1-scale QCar 2's
+    workspace model, in the builds Quanser ships (files the stand-in quarc_run only looks for)."""
+    (folder / "QCar2").mkdir(parents=True, exist_ok=True)
+    for ext in (".rt-win64", ".rt-linux_x86_64"):
+        (folder / "QCar2" / f"QCar2_Workspace_studio{ext}").write_bytes(b"stand-in model\n")
+    return folder
 
 
 def _forget_standins() -> None:
@@ -34,16 +44,18 @@ def _forget_standins() -> None:
 @pytest.fixture
 def quanser(tmp_path, monkeypatch) -> Iterator[Standins]:
     """The stand-ins importable as qvl and pal (a fresh copy: pal writes its config beside it),
-    ``RTMODELS_DIR`` a fresh folder; every stand-in module forgotten before and after."""
+    ``RTMODELS_DIR`` a fresh folder with the QCar 2's model; every stand-in module forgotten
+    before and after."""
     root = tmp_path / "quanser"
     shutil.copytree(STANDINS, root)
     monkeypatch.syspath_prepend(str(root))
-    monkeypatch.setenv("RTMODELS_DIR", str(tmp_path / "rt_models"))
+    rt_models = stand_in_rt_models(tmp_path / "rt_models")
+    monkeypatch.setenv("RTMODELS_DIR", str(rt_models))
     saved = {k: v for k, v in sys.modules.items() if k.split(".")[0] in _STANDIN_ROOTS}
     _forget_standins()
     import standin_world
 
     standin_world.reset()
-    yield Standins(standin_world, root)
+    yield Standins(standin_world, root, rt_models)
     _forget_standins()
     sys.modules.update(saved)

@@ -12,8 +12,16 @@ The truth (both poses) is what QLabs reports every tick; the metrics are the oth
 
 QLabs runs in real time, so does this loop (a trial lasts its case's duration), one trial at a
 time. Without ``qvl`` or ``pal`` (neither is on PyPI) the stage fails with one line naming what is
-missing and where it comes from. Tested against stand-in ``qvl`` and ``pal`` modules that record
-every call (``tests/integration/test_qlabs_stage.py``); no QLabs was run.
+missing and where it comes from.
+
+Quanser's code does not raise when a car is missing (pal prints and carries on; qvl returns None
+where it cannot start a model), so the stage checks that each car responds
+(:class:`hil_bridge.qlabs.ResponseChecks`): a None from the model's start, a HIL card pal cannot
+open within ``open_s`` of the start, or a car that does not move ``min_motion_m`` in ``bound_s``
+of commands to move, and it stops with one :class:`hil_bridge.qlabs.CarNotRespondingError` naming
+the car and its port, after the same shutdown as every trial (zero command, models stopped).
+Tested against stand-in ``qvl`` and ``pal`` modules that record every call
+(``tests/integration/test_qlabs_stage.py``); no QLabs was run.
 """
 
 from __future__ import annotations
@@ -34,8 +42,10 @@ from gt_plugin.scenario import CaseSpec, build_controller
 from gt_plugin.stages.ideal import WORLD_SCALE, pair_view
 from hil_bridge import DelayedLink, HilParams, PalQCar2, QCarDriver
 from hil_bridge.driver import BrakingResponse, braking_response
+from hil_bridge.pal_adapter import CardNotOpenError
 from hil_bridge.protocol import QCar2, stop_and_terminate
-from hil_bridge.qlabs import QLabsScene
+from hil_bridge.qlabs import (CarNotRespondingError, CommandedQCar, QLabsScene, ResponseChecks,
+                              ResponseWatch)
 
 __all__ = ["QLabsStage", "run_case_on_qlabs"]
 
@@ -55,6 +65,9 @@ class _Car:
     progress_m: float = 0.0  # a scripted car's distance covered [QCar m]
     latency_us: list[tuple[float, float]] = field(default_factory=list)
     last_pose: tuple[float, float, float] | None = None
+    port: int | None = None  # its model's HIL port (game cars)
+    watch: ResponseWatch | None = None  # until it first moves
+    first_pose: tuple[float, float, float] | None = None
 
 
 def _make_pal_car(hil_port: int, params: HilParams) -> QCar2:
@@ -66,13 +79,16 @@ def run_case_on_qlabs(case: CaseSpec, seed: int, params: HilParams, policy: str,
                       clock: Callable[[], float] = time.perf_counter,
                       sleep: Callable[[float], None] = time.sleep,
                       make_car: Callable[[int, HilParams], QCar2] = _make_pal_car,
-                      clock_ns: Callable[[], int] = time.perf_counter_ns) -> PairResult:
+                      clock_ns: Callable[[], int] = time.perf_counter_ns,
+                      checks: ResponseChecks = ResponseChecks()) -> PairResult:
     """Run one trial of ``case`` in QLabs, in real time by ``clock`` and ``sleep``.
 
     Raises
     ------
     hil_bridge.qlabs.QLabsUnavailableError, hil_bridge.QCarUnavailableError
         Without qvl or pal, with QLabs not listening, or a car that cannot be spawned or opened.
+    hil_bridge.qlabs.CarNotRespondingError
+        A car that does not respond (``checks``), after the trial's shutdown.
     """
     p = case.params
     warm_up(p)
@@ -90,12 +106,17 @@ def run_case_on_qlabs(case: CaseSpec, seed: int, params: HilParams, policy: str,
             link = DelayedLink(params.link, np.random.default_rng(rng.integers(2 ** 63)))
             car = _Car(PAIR_NAMES[k], k, spec.distance_m, d, ctrl, None, None, link,
                        v_mps=spec.speed_mps)
-            if ctrl.is_game:
-                ports = scene.start_model(k, k)
-                car.driver = QCarDriver(car.name, make_car(ports.hil, params), params)
-                car.driver.start()
-                car.policy = make_policy(policy, ctrl)
             cars.append(car)
+        game = [c for c in cars if c.controller.is_game]
+        for k, car in enumerate(game):  # every model started before any is waited for
+            car.port = scene.start_model(car.actor, k, car.name).hil
+        for car in game:
+            qcar = CommandedQCar(_open_car(car, params, make_car, clock, sleep, checks))
+            car.driver = QCarDriver(car.name, qcar, params)
+            car.driver.start()
+            car.policy = make_policy(policy, car.controller)
+        for car in cars:
+            car.watch = ResponseWatch(car.name, car.actor, car.port, checks)
         scene.watch(0)
         return _loop(case, cars, params, scene, latency_skip_s, clock, sleep, clock_ns)
     finally:
@@ -103,10 +124,29 @@ def run_case_on_qlabs(case: CaseSpec, seed: int, params: HilParams, policy: str,
             for car in cars:
                 if car.driver is not None:
                     stop_and_terminate(car.driver.qcar)
-                elif car.v_mps > 0:
+                elif not car.controller.is_game and car.v_mps > 0:
                     scene.drive(car.actor, 0.0)
         finally:
             scene.close()
+
+
+def _open_car(car: _Car, params: HilParams, make_car: Callable[[int, HilParams], QCar2],
+              clock: Callable[[], float], sleep: Callable[[float], None],
+              checks: ResponseChecks) -> QCar2:
+    """pal's car on ``car``'s HIL port, tried again until its model serves the port (a model
+    started on Windows runs only some time after qvl returns) or ``checks.open_s`` has passed."""
+    assert car.port is not None
+    t0 = clock()
+    while True:
+        try:
+            return make_car(car.port, params)
+        except CardNotOpenError:
+            if clock() - t0 >= checks.open_s:
+                raise CarNotRespondingError(
+                    car.name, car.actor, car.port,
+                    f"pal could not open its HIL card in {checks.open_s:g} s after its model's "
+                    "start (pal printed why; did quarc_run start the model?)") from None
+            sleep(checks.retry_s)
 
 
 def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene,
@@ -128,6 +168,12 @@ def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene
         poses = [scene.pose(c.actor) for c in cars]
         rec.poses(t, poses[0], poses[1])
         for c, pose in zip(cars, poses):
+            if c.driver is None and c.watch is not None:  # moved as QLabs reports it
+                if c.first_pose is None:
+                    c.first_pose = pose
+                c.watch.update(t, c.v_mps, math.hypot(pose[0] - c.first_pose[0],
+                                                      pose[1] - c.first_pose[1]))
+        for c, pose in zip(cars, poses):
             d_true = -(pose[0] * c.direction[0] + pose[1] * c.direction[1])
             v_true = 0.0 if c.last_pose is None or k == 0 else math.hypot(
                 pose[0] - c.last_pose[0], pose[1] - c.last_pose[1]) / period
@@ -147,6 +193,9 @@ def _loop(case: CaseSpec, cars: list[_Car], params: HilParams, scene: QLabsScene
             if fault:
                 c.driver.stop(t, "sensor_invalid", fault)
                 continue
+            qcar = c.driver.qcar
+            if c.watch is not None and isinstance(qcar, CommandedQCar):
+                c.watch.update(t, qcar.last_throttle, pos)  # its own odometry, the last throttle
             c.link.send(t, pos, v)
             t0 = clock_ns()
             view = _view(c, other, pos, v, t, params, braking, case)
@@ -209,15 +258,19 @@ class QLabsStage:
         Where QLabs runs.
     origin_m
         Where the conflict point lies in the QLabs world [QCar metres].
+    checks
+        When a car counts as not responding.
     """
 
     params: HilParams = field(default_factory=HilParams)
     policy: str = "paper"
     host: str = "localhost"
     origin_m: tuple[float, float] = (0.0, 0.0)
+    checks: ResponseChecks = field(default_factory=ResponseChecks)
     name: ClassVar[str] = "qlabs"
 
     def run_case(self, case: CaseSpec, seed: int, latency_skip_s: float = 0.0) -> PairResult:
         """One trial of ``case`` in QLabs."""
         return run_case_on_qlabs(case, seed, self.params, self.policy,
-                                 QLabsScene(self.host, origin_m=self.origin_m), latency_skip_s)
+                                 QLabsScene(self.host, origin_m=self.origin_m), latency_skip_s,
+                                 checks=self.checks)
