@@ -116,6 +116,11 @@ class ResponseChecks:
         1 mm within 0.1 s of the first such command; in the paper's cases the speed loop winds a
         standing car's throttle up by about 0.025 a second, so 2 s still lets through a car that
         starts only at 0.05 throttle, a sixth of pwmLimit, and fires 2.3 s into a 20 s case.
+    scripted_bound_s
+        Likewise for a car with no model, driven by speed commands [s]. 0.5: no drivetrain and no
+        speed loop of ours stands between the command and QLabs moving the actor, and it must be
+        shorter than the shortest scripted motion of the paper's cases (the fast-then-brake
+        obstacle of 4C-4E moves for about 1 s).
     min_throttle
         The throttle [-] that counts as a command to move: 0.01, the simulated drivetrain's dead
         band (below it the simulated car does not move either).
@@ -129,13 +134,14 @@ class ResponseChecks:
     open_s: float = 10.0
     retry_s: float = 1.0
     bound_s: float = 2.0
+    scripted_bound_s: float = 0.5
     min_throttle: float = 0.01
     min_speed_mps: float = 0.01
     min_motion_m: float = 0.001
 
     def __post_init__(self) -> None:
-        for name in ("open_s", "retry_s", "bound_s", "min_throttle", "min_speed_mps",
-                     "min_motion_m"):
+        for name in ("open_s", "retry_s", "bound_s", "scripted_bound_s", "min_throttle",
+                     "min_speed_mps", "min_motion_m"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise ValueError(f"ResponseChecks.{name} must be a finite number > 0, got {v!r}")
@@ -179,18 +185,20 @@ class ResponseWatch:
         if abs(progress_m) >= c.min_motion_m:
             self.moved = True
             return
-        threshold = c.min_throttle if self.port is not None else c.min_speed_mps
+        model = self.port is not None
+        threshold = c.min_throttle if model else c.min_speed_mps
+        bound = c.bound_s if model else c.scripted_bound_s
         if self._last_t is not None and command >= threshold:
             self.pushed_s += time_s - self._last_t
         self._last_t = time_s
-        if self.pushed_s >= c.bound_s - 1e-9:
-            if self.port is not None:
+        if self.pushed_s >= bound - 1e-9:
+            if model:
                 why = (f"its odometry moved less than {c.min_motion_m * 1000:g} mm in "
-                       f"{c.bound_s:g} s of throttle >= {c.min_throttle:g} (does its real-time "
-                       "model reach QLabs and this actor?)")
+                       f"{bound:g} s of throttle >= {threshold:g} (does its real-time model reach "
+                       "QLabs and this actor?)")
             else:
-                why = (f"QLabs moved it less than {c.min_motion_m * 1000:g} mm in {c.bound_s:g} s "
-                       f"of speed commands >= {c.min_speed_mps:g} m/s")
+                why = (f"QLabs moved it less than {c.min_motion_m * 1000:g} mm in {bound:g} s "
+                       f"of speed commands >= {threshold:g} m/s")
             raise CarNotRespondingError(self.car, self.actor, self.port, why)
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from gt_plugin.data import scenario_path
-from gt_plugin.scenario import load_cases
+from gt_plugin.scenario import build_controller, load_cases
 from hil_bridge import HilParams
 from tests.conftest import stand_in_rt_models
 from tests.integration.helpers import ROOT
@@ -230,8 +230,12 @@ def test_a_scripted_obstacle_qlabs_does_not_move_stops_the_run(quanser):
     world, _, _ = quanser
     world.UNREACHED_ACTORS.add(1)
     with pytest.raises(CarNotRespondingError, match=r"^obstacle \(QCar 2 actor 1, no model, "
-                       r"speed commands\) does not respond: QLabs moved it less than 1 mm in 2 s"):
+                       r"speed commands\) does not respond: QLabs moved it less than 1 mm in "
+                       r"0.5 s of speed commands >= 0.01 m/s$"):
         _run(world, "4A")
+    # 0.4 m/s sent at 100 Hz: 50 commands before the stop
+    assert [c[2] for c in world.CALLS if c[0] == "set_velocity_and_request_state"].count(
+        pytest.approx(0.4)) == 50
     names = _names(world)
     assert names[-3:] == ["terminate_real_time_model", "destroy_all_spawned_actors", "close"]
     assert world.CALLS[-4][:3] == ("set_velocity_and_request_state", 1, 0.0)  # stopped first
@@ -251,6 +255,20 @@ def test_a_car_that_does_not_move_is_one_line_and_exit_2_from_the_command(quanse
     assert _shutdown_tail(world)[-4:] == ["terminate_real_time_model",
                                           "terminate_real_time_model",
                                           "destroy_all_spawned_actors", "close"]
+
+
+@pytest.mark.parametrize("case_id,actor", [(c, 0) for c in CASES] + [
+    (c, 1) for c, case in CASES.items()
+    if not build_controller(case.obstacle, case.params).is_game])
+def test_in_every_case_of_the_matrix_a_car_qlabs_does_not_move_is_found(quanser, case_id, actor):
+    # the bounds fit every case: the ego (a game car in all of them), and each scripted obstacle,
+    # the fast-then-brake ones of 4C-4E moving for about 1 s in all
+    from hil_bridge.qlabs import CarNotRespondingError
+
+    world, _, _ = quanser
+    world.UNREACHED_ACTORS.add(actor)
+    with pytest.raises(CarNotRespondingError, match=f"actor {actor},"):
+        _run(world, case_id)
 
 
 # ---- Quanser's software missing or not listening ----

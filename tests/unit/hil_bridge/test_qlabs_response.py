@@ -7,7 +7,8 @@ import pytest
 from hil_bridge import SimulatedQCar2, stop_and_terminate
 from hil_bridge.qlabs import CarNotRespondingError, CommandedQCar, ResponseChecks, ResponseWatch
 
-CHECKS = ResponseChecks(bound_s=1.0, min_throttle=0.05, min_speed_mps=0.1, min_motion_m=0.002)
+CHECKS = ResponseChecks(bound_s=1.0, scripted_bound_s=0.3, min_throttle=0.05, min_speed_mps=0.1,
+                        min_motion_m=0.002)
 
 
 def _feed(watch: ResponseWatch, samples) -> float | None:
@@ -48,13 +49,14 @@ def test_motion_below_the_threshold_is_no_response():
     assert _feed(watch, [(0.1 * k, 0.3, 0.0019) for k in range(20)]) == pytest.approx(1.0)
 
 
-def test_a_car_without_a_model_is_watched_on_its_speed_commands():
+def test_a_car_without_a_model_is_watched_on_its_speed_commands_with_its_own_bound():
     watch = ResponseWatch("obstacle", 1, None, CHECKS)
     assert _feed(watch, [(0.1 * k, 0.09, 0.0) for k in range(30)]) is None  # below 0.1 m/s
     with pytest.raises(CarNotRespondingError, match=r"^obstacle \(QCar 2 actor 1, no model, "
                        r"speed commands\) does not respond: QLabs moved it less than 2 mm in "
-                       r"1 s of speed commands >= 0.1 m/s$"):
+                       r"0.3 s of speed commands >= 0.1 m/s$"):
         _feed_raising(watch, [(3.0 + 0.1 * k, 0.2, 0.0) for k in range(20)])
+    assert watch.pushed_s == pytest.approx(0.3)
 
 
 def _feed_raising(watch, samples):
@@ -72,8 +74,8 @@ def test_the_message_names_the_car_and_its_port():
     assert (e.value.car, e.value.port) == ("ego", 18800)
 
 
-@pytest.mark.parametrize("field", ["open_s", "retry_s", "bound_s", "min_throttle",
-                                   "min_speed_mps", "min_motion_m"])
+@pytest.mark.parametrize("field", ["open_s", "retry_s", "bound_s", "scripted_bound_s",
+                                   "min_throttle", "min_speed_mps", "min_motion_m"])
 @pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf])
 def test_checks_must_be_finite_and_positive(field, value):
     with pytest.raises(ValueError, match=field):
