@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from hil_bridge import _checks
 from hil_bridge.protocol import QCar2, ZeroOnExit
 
 __all__ = ["QLabsUnavailableError", "CarNotRespondingError", "QLabsScene", "CarPorts", "car_ports",
@@ -142,9 +143,7 @@ class ResponseChecks:
     def __post_init__(self) -> None:
         for name in ("open_s", "retry_s", "bound_s", "scripted_bound_s", "min_throttle",
                      "min_speed_mps", "min_motion_m"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"ResponseChecks.{name} must be a finite number > 0, got {v!r}")
+            _checks.positive(f"ResponseChecks.{name}", getattr(self, name))
 
 
 class ResponseWatch:

@@ -70,7 +70,7 @@ def reset() -> None:
     UNREACHED_ACTORS.clear()
 
 
-def run_model(name: str, actor: int, qlabs_host: str, arguments: str) -> None:
+def run_model(name: str, actor: int, qlabs_host: str | None, arguments: str) -> None:
     """What ``quarc_run -D -r`` does with a QCar 2 workspace model: nothing if its file is not
     there; else it replaces a model of that name, and serves the ``-uri_hil`` port."""
     if not os.path.exists(name + MODEL_EXT):
@@ -115,7 +115,7 @@ class PlantModel:
     gyroscope, accelerometer and tach in counts/s (other). A model that does not reach QLabs
     reads zeros and moves nothing."""
 
-    def __init__(self, actor: int, port: int, qlabs_host: str = "localhost",
+    def __init__(self, actor: int, port: int, qlabs_host: str | None = "localhost",
                  name: str = "") -> None:
         self.actor, self.port, self.qlabs_host, self.name = actor, port, qlabs_host, name
         self.plant = SimulatedQCar2(seed=port, pwm_limit=1.0)  # pal clips to its own pwmLimit

@@ -21,7 +21,10 @@ class QLabsRealTime:
         if not W.RT_SUPPORTED:
             print("This machine is not supported for real-time model execution")
             return None
-        W.run_model(modelName, actorNumber, QLabsHostName, additionalArguments)
+        # only a model named as a QLabs model is given -hostname and -devicenum (:34-36)
+        qlabs_model = "workspace" in modelName.lower() or "spawn" in modelName.lower()
+        W.run_model(modelName, actorNumber, QLabsHostName if qlabs_model else None,
+                    additionalArguments)
         return (f"quarc_run -D -r -t tcpip://{RTModelHostName}:17000 {modelName}{W.MODEL_EXT} "
                 f"-uri tcpip://localhost:{uriPort} -hostname {QLabsHostName} "
                 f"-devicenum {actorNumber} {additionalArguments}")
