@@ -20,7 +20,7 @@ import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Callable, Iterator, Sequence
+from typing import IO, Sequence
 
 import numpy as np
 
@@ -28,9 +28,11 @@ from gt_plugin.cli import (UserError, add_params_and_policy, check_output_path, 
                            fixed_params)
 from gt_plugin.data import ShippedDataError, scenario_path
 from gt_plugin.game import warm_up
-from gt_plugin.jobs import Progress, run_dask, run_local, write_in_order
+from gt_plugin.jobs import error_row as jobs_error_row
+from gt_plugin.jobs import fmt as _fmt
+from gt_plugin.jobs import run_table
 from gt_plugin.measure.recorder import PairResult
-from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS
+from gt_plugin.measure.trace import RESULT_COLUMNS, write_trace
 from gt_plugin.scenario import CaseSpec, ScenarioError, load_cases
 from gt_plugin.stages import LATENCY_SKIP_S, STAGE_NAMES, Stage, StageError, make_stage
 
@@ -66,13 +68,7 @@ def _run_stage(task: TrialTask) -> PairResult:
 def run_trial(task: TrialTask) -> dict[str, str]:
     """Run one trial and return its CSV row (strings); an exception becomes the ``error`` field."""
     c = task.case
-    row = {
-        "scenario": c.id, "stage": task.stage.name, "policy": _policy(task.stage),
-        "trial": str(task.trial), "seed": str(task.seed),
-        "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
-        "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
-        "expected_outcome": c.expected_outcome,
-    }
+    row = _ids(task)
     try:
         result = _run_stage(task)
     except Exception as exc:  # a failing trial must not stop the batch
@@ -93,25 +89,27 @@ def run_trial(task: TrialTask) -> dict[str, str]:
         "error": "",
     })
     if task.traces_dir:
-        _write_trace(Path(task.traces_dir) / task.scenario_stem
-                     / trace_name(c.id, task.stage.name, task.trial, _policy(task.stage)), result,
-                     task.timing)
+        write_trace(Path(task.traces_dir) / task.scenario_stem
+                    / trace_name(c.id, task.stage.name, task.trial, _policy(task.stage)),
+                    result.trace, task.timing)
     return row
 
 
-def error_row(task: TrialTask, exc: BaseException) -> dict[str, str]:
-    """The row of a trial that raised (in its worker, or by killing the worker)."""
+def _ids(task: TrialTask) -> dict[str, str]:
+    """The fields that name a trial, on its row whatever happened."""
     c = task.case
-    row = {k: "" for k in RESULT_COLUMNS}
-    row.update({
+    return {
         "scenario": c.id, "stage": task.stage.name, "policy": _policy(task.stage),
         "trial": str(task.trial), "seed": str(task.seed),
         "ego_controller": c.ego.controller, "ego_role": c.ego.role or "",
         "obstacle_controller": c.obstacle.controller, "obstacle_role": c.obstacle.role or "",
         "expected_outcome": c.expected_outcome,
-        "error": " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__,
-    })
-    return row
+    }
+
+
+def error_row(task: TrialTask, exc: BaseException) -> dict[str, str]:
+    """The row of a trial that raised (in its worker, or by killing the worker)."""
+    return jobs_error_row(RESULT_COLUMNS, _ids(task), exc)
 
 
 def _policy(stage: Stage) -> str:
@@ -123,23 +121,6 @@ def trace_name(case_id: str, stage: str, trial: int, policy: str = "paper") -> s
     than the paper's is part of the stage's name (``3A_hil-safe_0000.csv``)."""
     label = stage if policy == "paper" else f"{stage}-{policy}"
     return f"{case_id}_{label}_{trial:04d}.csv"
-
-
-def _write_trace(path: Path, result: PairResult, timing: bool) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(TRACE_COLUMNS)
-        for r in result.trace:
-            w.writerow([_fmt(r.time_s), r.vehicle, "1" if r.controlled else "0", _fmt(r.distance_m),
-                        _fmt(r.speed_mps), _fmt(r.accel_mps2),
-                        _fmt(r.decision_us) if timing else ""])
-    os.replace(tmp, path)  # a killed batch never leaves half a trace
-
-
-def _fmt(x: float) -> str:
-    return "nan" if math.isnan(x) else format(x, ".10g")
 
 
 class UsageError(UserError):
@@ -294,21 +275,12 @@ def _run(args: argparse.Namespace, progress_stream: IO[str]) -> int:
         out = open(args.output, "a", newline="", encoding="utf-8")
     else:
         new, out = True, sys.stdout
-    writer = csv.DictWriter(out, fieldnames=RESULT_COLUMNS)
-    if new:
-        writer.writeheader()
-        out.flush()
-    source: Callable[[], Iterator[tuple[int, dict[str, str]]]]
-    if args.scheduler:
-        source = lambda: run_dask(run_trial, tasks, args.scheduler, error_row)  # noqa: E731
-    else:
-        # one QLabs world: its trials run one at a time
-        workers = 1 if args.stage == "qlabs" else args.workers
-        source = lambda: run_local(run_trial, tasks, workers, error_row)  # noqa: E731
-    progress = Progress(len(tasks), f"trials of {len(cases)} cases", progress_stream)
+    # one QLabs world: its trials run one at a time
+    workers = 1 if args.stage == "qlabs" else args.workers
     try:  # error rows kept from before a resume still make the batch fail
-        failed = failed_before + write_in_order(source(), len(tasks), writer, out, progress,
-                                                lambda row: row["scenario"])
+        failed = failed_before + run_table(
+            run_trial, tasks, RESULT_COLUMNS, out, new, error_row, workers, args.scheduler,
+            f"trials of {len(cases)} cases", lambda row: row["scenario"], progress_stream)
     finally:
         if out is not sys.stdout:
             out.close()

@@ -1,24 +1,43 @@
-"""Running many independent simulations: local worker processes or a Dask cluster, rows in order.
+"""The one table runner: many independent simulations on local worker processes or a Dask
+cluster, their rows written in order, error rows, number formatting and progress.
 
-Shared by the command lines that run batches (``gt_plugin.batch``, ``gt_plugin.traffic``). Each
-task is a picklable object and ``fn(task)`` returns its CSV row (a dict of strings); a worker that
-dies becomes the row ``on_error(task, exc)``. Processes, never threads: libsumo holds one
+Shared by every command that runs many simulations (``gt_plugin.batch``, ``gt_plugin.traffic``)
+and by the sweeps of ``scripts/``. Each task is a picklable object and ``fn(task)`` returns its CSV
+row (a dict of strings, :func:`fmt` for numbers) or, for a sweep, any picklable result; a task
+that raises becomes the row :func:`error_row` builds. Processes, never threads: libsumo holds one
 simulation per process.
 """
 
 from __future__ import annotations
 
 import csv
+import sys
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from typing import IO, Callable, Iterable, Iterator, Sequence, TypeVar
+from typing import IO, Any, Callable, Iterable, Iterator, Sequence, TypeVar
 
 from gt_plugin.cli import UserError
+from gt_plugin.measure.trace import fmt
 
-__all__ = ["Row", "run_local", "run_dask", "ordered", "Progress", "write_in_order"]
+__all__ = ["Row", "fmt", "error_message", "error_row", "run_local", "run_dask", "map_local",
+           "ordered", "Progress", "write_in_order", "run_table"]
 
 Row = dict[str, str]
 T = TypeVar("T")
+R = TypeVar("R")
+
+
+def error_message(exc: BaseException) -> str:
+    """An exception as an ``error`` field: its type and message on one line."""
+    return " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__
+
+
+def error_row(columns: Sequence[str], ids: Row, exc: BaseException) -> Row:
+    """The row of a task that raised: its identifying fields, the error, the rest empty."""
+    row = {k: "" for k in columns}
+    row.update(ids)
+    row["error"] = error_message(exc)
+    return row
 
 
 def run_local(fn: Callable[[T], Row], tasks: Sequence[T], workers: int,
@@ -67,6 +86,18 @@ def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
                 yield i, on_error(tasks[i], exc)
     finally:
         client.close()
+
+
+def map_local(fn: Callable[[T], R], tasks: Sequence[T], workers: int) -> list[R]:
+    """Every task's result, in task order, on ``workers`` local processes (a sweep's runner: a
+    task that raises stops the sweep)."""
+    def fail(task: T, exc: BaseException) -> Any:
+        raise exc
+
+    out: list[Any] = [None] * len(tasks)
+    for i, r in run_local(fn, tasks, workers, fail):
+        out[i] = r
+    return out
 
 
 def ordered(results: Iterable[tuple[int, Row]], n: int) -> Iterator[Row]:
@@ -129,3 +160,27 @@ def write_in_order(results: Iterable[tuple[int, Row]], n: int, writer: csv.DictW
     finally:
         progress.close()
     return failed
+
+
+def run_table(fn: Callable[[T], Row], tasks: Sequence[T], columns: Sequence[str],
+              out: IO[str], write_header: bool, on_error: Callable[[T, BaseException], Row],
+              workers: int = 1, scheduler: str | None = None, what: str = "runs",
+              now: Callable[[Row], str] = lambda row: "",
+              progress_stream: IO[str] | None = None) -> int:
+    """Run every task and write its row to ``out`` in task order (the header first if asked),
+    on local processes or the Dask scheduler at ``scheduler``; returns how many rows carry an
+    error.
+
+    Raises
+    ------
+    UserError
+        Dask is missing or its scheduler cannot be reached.
+    """
+    writer = csv.DictWriter(out, fieldnames=list(columns))
+    if write_header:
+        writer.writeheader()
+        out.flush()
+    source = (run_dask(fn, tasks, scheduler, on_error) if scheduler
+              else run_local(fn, tasks, workers, on_error))
+    progress = Progress(len(tasks), what, progress_stream or sys.stderr)
+    return write_in_order(source, len(tasks), writer, out, progress, now)

@@ -9,23 +9,14 @@ vehicle (who crossed first, collisions, standstills) and the totals.
 from __future__ import annotations
 
 import csv
-import math
 from pathlib import Path
 from typing import IO
 
 from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
 from gt_plugin.measure.listener import StepListener
-from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS, TraceRow
+from gt_plugin.measure.trace import SUMMARY_COLUMNS, TraceWriter, fmt
 
 __all__ = ["RunOutputs", "print_summary"]
-
-
-def _fmt(x: object) -> str:
-    if isinstance(x, bool):
-        return "1" if x else "0"
-    if isinstance(x, float):
-        return "nan" if math.isnan(x) else format(x, ".10g")
-    return str(x)
 
 
 class RunOutputs:
@@ -35,16 +26,7 @@ class RunOutputs:
         self._files: list[IO[str]] = []
         self.listeners: list[StepListener] = []
         if trace:
-            trace_f = self._open(trace, "w")
-            trace_w = csv.writer(trace_f)
-            trace_w.writerow(TRACE_COLUMNS)
-
-            def on_row(r: TraceRow) -> None:
-                trace_w.writerow([_fmt(r.time_s), r.vehicle, _fmt(r.controlled),
-                                  _fmt(r.distance_m), _fmt(r.speed_mps), _fmt(r.accel_mps2),
-                                  _fmt(r.decision_us)])
-
-            self.listeners.append(TraceRecorder(on_row))
+            self.listeners.append(TraceRecorder(TraceWriter(self._open(trace, "w")).row))
         out_w = None
         out_f: IO[str] | None = None
         if output:
@@ -56,7 +38,7 @@ class RunOutputs:
 
         def on_done(s: VehicleSummary) -> None:
             if out_w is not None and out_f is not None:
-                out_w.writerow([str(config)] + [_fmt(getattr(s, c)) for c in SUMMARY_COLUMNS[1:]])
+                out_w.writerow([str(config)] + [fmt(getattr(s, c)) for c in SUMMARY_COLUMNS[1:]])
                 out_f.flush()  # a failure later loses nothing already finished
 
         self.fleet = FleetRecorder(on_done)

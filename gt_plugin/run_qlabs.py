@@ -11,7 +11,6 @@ own lines (pal's, qvl's) go to stdout before the result line.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 from pathlib import Path
 from typing import Sequence
@@ -19,7 +18,7 @@ from typing import Sequence
 from gt_plugin.cli import UserError, check_output_path, fail
 from gt_plugin.control import POLICY_NAMES
 from gt_plugin.data import ShippedDataError, scenario_path
-from gt_plugin.measure.trace import TRACE_COLUMNS
+from gt_plugin.measure.trace import write_trace
 from gt_plugin.scenario import ScenarioError, load_cases
 
 __all__ = ["main"]
@@ -78,13 +77,7 @@ def _run(args: argparse.Namespace) -> int:
           f"{cases[args.case].expected_outcome}); min distance {m.min_distance_m:.3f} m; "
           f"ego clears at {m.ego_clear_time_s:.2f} s, obstacle at {m.obstacle_clear_time_s:.2f} s")
     if args.trace:
-        with open(args.trace, "w", newline="", encoding="utf-8") as f:
-            w = csv.writer(f)
-            w.writerow(TRACE_COLUMNS)
-            for r in result.trace:
-                w.writerow([f"{getattr(r, c):.10g}" if isinstance(getattr(r, c), float)
-                            else str(int(r.controlled)) if c == "controlled" else getattr(r, c)
-                            for c in TRACE_COLUMNS])
+        write_trace(args.trace, result.trace)
     return 0
 
 

@@ -14,21 +14,22 @@ Exit codes: 0 done, 1 a run failed (its row has ``error``), 2 bad input (one lin
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
 import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Sequence
 
 from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
 from gt_plugin.control import GAME_CONTROLLER_NAMES, POLICY_NAMES, ROLE_NAMES, controller_kind
-from gt_plugin.jobs import Progress, Row, run_dask, run_local, write_in_order
-from gt_plugin.measure.listener import StepSnapshot
+from gt_plugin.jobs import Row
+from gt_plugin.jobs import error_row as jobs_error_row
+from gt_plugin.jobs import fmt, run_table
+from gt_plugin.measure.traffic import TrafficMeasure
 from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
 from gt_plugin.specs import ShareAssignment, SpecError, selected
 from gt_plugin.sumo.config import SumoConfigError, read_config
@@ -40,7 +41,6 @@ TRAFFIC_COLUMNS = ("network", "share", "seed", "model", "controller", "role", "p
                    "collisions", "collisions_junction", "collisions_lane", "collisions_game",
                    "standing_last_60s", "game_vehicles", "max_game_standstill_s",
                    "decision_us_per_vehicle_step", "wall_s", "error")
-GRIDLOCK_WINDOW_S = 60.0
 
 
 @dataclass(frozen=True)
@@ -59,66 +59,6 @@ class TrafficTask:
     extra: tuple[str, ...] = ()
 
 
-@dataclass
-class _Measure:
-    """A step listener (and, for SUMO's own run, fed by hand) of the traffic figures."""
-
-    wants_poses = False  # speeds and collisions are all it reads: the loop skips the rest
-
-    end_s: float
-    game: set[str] = field(default_factory=set)
-    pairs: dict[tuple[str, str], str] = field(default_factory=dict)
-    window_max: dict[str, float] = field(default_factory=dict)
-    present_since: dict[str, float] = field(default_factory=dict)
-    present_at_end: set[str] = field(default_factory=set)
-    seen: set[str] = field(default_factory=set)
-    decision_us: float = 0.0
-    decisions: int = 0
-    max_standstill_s: float = 0.0
-    _still: dict[str, float] = field(default_factory=dict)
-
-    def collisions(self, reported: Sequence[tuple[str, str, str]]) -> None:
-        for a, b, kind in reported:
-            self.pairs.setdefault((min(a, b), max(a, b)), kind)
-
-    def speeds(self, t: float, speeds: dict[str, float]) -> None:
-        self.seen.update(speeds)
-        for vid in speeds:
-            self.present_since.setdefault(vid, t)
-        for vid in [v for v in self.present_since if v not in speeds]:
-            del self.present_since[vid]
-        if t >= self.end_s - GRIDLOCK_WINDOW_S - 1e-9:
-            for vid, v in speeds.items():
-                self.window_max[vid] = max(self.window_max.get(vid, 0.0), v)
-        self.present_at_end = set(speeds)
-
-    def step(self, snap: StepSnapshot) -> bool:
-        self.collisions(snap.collisions)
-        self.speeds(snap.time_s, {vid: v.speed_mps for vid, v in snap.vehicles.items()})
-        for d in snap.decisions:
-            self.game.add(d.vehicle_id)
-            self.decision_us += d.decision_us
-            self.decisions += 1
-            me = snap.vehicles.get(d.vehicle_id)
-            in_game = bool(d.decision.partners) or d.decision.held
-            if me is not None and in_game and me.speed_mps < 0.1:
-                since = self._still.setdefault(d.vehicle_id, d.time_s)
-                self.max_standstill_s = max(self.max_standstill_s, d.time_s - since)
-            else:
-                self._still.pop(d.vehicle_id, None)
-        return True
-
-    def cleanup(self, time_s: float) -> None:
-        pass
-
-    def standing(self) -> int:
-        """Vehicles present through the whole last window that never moved in it."""
-        start = self.end_s - GRIDLOCK_WINDOW_S
-        return sum(1 for v in self.present_at_end
-                   if self.present_since.get(v, math.inf) <= start + 1e-9
-                   and self.window_max.get(v, math.inf) < 0.1)
-
-
 def _tripinfo(path: Path) -> tuple[int, float, float]:
     if not path.exists() or path.stat().st_size == 0:
         return 0, math.nan, math.nan
@@ -132,9 +72,7 @@ def _tripinfo(path: Path) -> tuple[int, float, float]:
 
 
 def _fmt(x: object) -> str:
-    if isinstance(x, float):
-        return "nan" if math.isnan(x) else format(x, ".6g")
-    return str(x)
+    return fmt(x, 6)
 
 
 def run_task(task: TrafficTask) -> Row:
@@ -147,10 +85,7 @@ def run_task(task: TrafficTask) -> Row:
 
 def error_row(task: TrafficTask, exc: BaseException) -> Row:
     """The row of a run that raised (in its worker, or by killing the worker)."""
-    row = {k: "" for k in TRAFFIC_COLUMNS}
-    row.update(_ids(task))
-    row["error"] = " ".join(f"{type(exc).__name__}: {exc}".split()) or type(exc).__name__
-    return row
+    return jobs_error_row(TRAFFIC_COLUMNS, _ids(task), exc)
 
 
 def _ids(task: TrafficTask) -> Row:
@@ -178,9 +113,9 @@ def _run(task: TrafficTask) -> Row:
         try:
             begin = world.time_s()
             end = begin + task.duration_s
-            m = _Measure(end)
+            m = TrafficMeasure(end)
             if task.share is None:
-                window = end - GRIDLOCK_WINDOW_S - 1e-9
+                window = end - m.window_s - 1e-9
                 while world.time_s() < end - 1e-9:
                     world.step()
                     t = world.time_s()
@@ -292,15 +227,11 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
         tasks += [TrafficTask(share=s, **common) for s in shares]  # type: ignore[arg-type]
     out: IO[str] = open(args.output, "w", newline="", encoding="utf-8") if args.output \
         else sys.stdout
-    writer = csv.DictWriter(out, fieldnames=TRAFFIC_COLUMNS)
-    writer.writeheader()
-    out.flush()
-    source = (run_dask(run_task, tasks, args.scheduler, error_row) if args.scheduler
-              else run_local(run_task, tasks, args.workers, error_row))
-    progress = Progress(len(tasks), "runs", stream)
     try:
-        failed = write_in_order(source, len(tasks), writer, out, progress,
-                                lambda row: f"{row['model']} {row['share']} seed {row['seed']}")
+        failed = run_table(run_task, tasks, TRAFFIC_COLUMNS, out, True, error_row, args.workers,
+                           args.scheduler, "runs",
+                           lambda row: f"{row['model']} {row['share']} seed {row['seed']}",
+                           stream)
     finally:
         if out is not sys.stdout:
             out.close()

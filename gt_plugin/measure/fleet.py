@@ -16,7 +16,31 @@ from gt_plugin.measure.listener import DecisionSample, StepSnapshot, VehicleSamp
 from gt_plugin.measure.metrics import summarise_latency
 from gt_plugin.measure.trace import TraceRow
 
-__all__ = ["VehicleSummary", "FleetRecorder", "TraceRecorder"]
+__all__ = ["VehicleSummary", "FleetRecorder", "TraceRecorder", "InGameStandstill", "in_a_game"]
+
+
+def in_a_game(d: DecisionSample) -> bool:
+    """Whether a decision was taken in a game: playing with partners, or held for one."""
+    return bool(d.decision.partners) or d.decision.held
+
+
+class InGameStandstill:
+    """How long each game vehicle has stood still (below ``REST_SPEED_MPS``) while in a game,
+    and the longest of them all [s]."""
+
+    def __init__(self) -> None:
+        self.since: dict[str, float] = {}
+        self.longest_s = 0.0
+
+    def update(self, d: DecisionSample, me: VehicleSample | None) -> float:
+        """One decision of a vehicle (``me``: its state then); its standstill so far [s]."""
+        if me is not None and in_a_game(d) and me.speed_mps < REST_SPEED_MPS:
+            since = self.since.setdefault(d.vehicle_id, d.time_s)
+            still = d.time_s - since
+            self.longest_s = max(self.longest_s, still)
+            return still
+        self.since.pop(d.vehicle_id, None)
+        return 0.0
 
 
 @dataclass(frozen=True)
@@ -54,7 +78,6 @@ class _Record:
     conflict_at: tuple[str, float] | None = None  # (lane, position) where it meets the partner
     clear_after_m: float = 0.0  # past that point by this much, it has cleared it
     crossed: dict[str, float] = field(default_factory=dict)
-    still_since: float = math.nan
     max_still_s: float = 0.0
 
 
@@ -77,6 +100,7 @@ class FleetRecorder:
         self.summaries: list[VehicleSummary] = []
         self._on_done = on_done
         self._records: dict[str, _Record] = {}
+        self._still = InGameStandstill()
 
     def step(self, snap: StepSnapshot) -> bool:
         t = snap.time_s
@@ -132,19 +156,14 @@ class FleetRecorder:
             off = me.path.offset_of(rec.conflict_at[0])
             if off is None or me.s_m > off + rec.conflict_at[1] + rec.clear_after_m:
                 rec.crossed[gid] = d.time_s  # also when the partner has gone
-        in_game = bool(d.decision.partners) or d.decision.held
-        if in_game and me.speed_mps < REST_SPEED_MPS:
-            if not math.isfinite(rec.still_since):
-                rec.still_since = d.time_s
-            rec.max_still_s = max(rec.max_still_s, d.time_s - rec.still_since)
-        else:
-            rec.still_since = math.nan
+        rec.max_still_s = max(rec.max_still_s, self._still.update(d, me))
         rec.decision_us.append(d.decision_us)
         rec.speed_sum += me.speed_mps / k
         rec.steps += 1
 
     def _finish(self, vid: str, t_end: float) -> None:
         rec = self._records.pop(vid)
+        self._still.since.pop(vid, None)
         lat = summarise_latency(rec.decision_us)
         if rec.crossed:
             first_t = min(rec.crossed.values())

@@ -1,13 +1,30 @@
-"""The file formats every stage writes: the per-step trace and the batch's result rows.
+"""The file formats every stage writes: the per-step trace and the batch's result rows, and the
+one trace writer and number format.
 
 Light on purpose (no numpy, no simulator) so that ``analysis`` can read the column lists from here.
 """
 
 from __future__ import annotations
 
+import csv
+import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Iterable
 
-__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "SUMMARY_COLUMNS", "TraceRow"]
+__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "SUMMARY_COLUMNS", "TraceRow", "fmt",
+           "TraceWriter", "write_trace"]
+
+
+def fmt(x: object, digits: int = 10) -> str:
+    """A value as the result files write it: floats with ``digits`` significant digits ('nan'
+    for NaN), booleans as 1 / 0, anything else as its string."""
+    if isinstance(x, bool):
+        return "1" if x else "0"
+    if isinstance(x, float):
+        return "nan" if math.isnan(x) else format(x, f".{digits}g")
+    return str(x)
 
 TRACE_COLUMNS = ("time_s", "vehicle", "controlled", "distance_m", "speed_mps", "accel_mps2",
                  "decision_us")
@@ -37,3 +54,30 @@ RESULT_COLUMNS = ("scenario", "stage", "policy", "trial", "seed", "ego_controlle
 SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
                    "collision", "crossed_first", "clear_time_s", "sim_end_s", "max_standstill_s")
+
+
+class TraceWriter:
+    """Trace rows to an open text file, the header first; ``timing`` False leaves the decision
+    time empty (byte-identical reruns)."""
+
+    def __init__(self, f: IO[str], timing: bool = True) -> None:
+        self._w = csv.writer(f)
+        self._timing = timing
+        self._w.writerow(TRACE_COLUMNS)
+
+    def row(self, r: TraceRow) -> None:
+        self._w.writerow([fmt(r.time_s), r.vehicle, fmt(r.controlled), fmt(r.distance_m),
+                          fmt(r.speed_mps), fmt(r.accel_mps2),
+                          fmt(r.decision_us) if self._timing else ""])
+
+
+def write_trace(path: Path, rows: Iterable[TraceRow], timing: bool = True) -> None:
+    """A whole trace to ``path`` (its folder made), written to a temporary file and renamed: an
+    interrupted writer never leaves half a trace."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with open(tmp, "w", newline="", encoding="utf-8") as f:
+        w = TraceWriter(f, timing)
+        for r in rows:
+            w.row(r)
+    os.replace(tmp, path)
