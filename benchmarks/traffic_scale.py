@@ -1,6 +1,6 @@
 """The plugin's cost in real traffic, side by side with SUMO's own run of the same configuration.
 
-For each real network (RESCO nets from ``python -m scripts.fetch_networks``) and each share of game
+For each real network (RESCO nets from ``python -m gt_plugin.networks``) and each share of game
 vehicles, in one process: SUMO's own model for ``--duration`` simulated seconds (bare libsumo
 stepping, the same options), then the plugin's loop with that share game-controlled (``--params
 full-scale --scale 1``). Prints the whole run's wall time of each and their ratio, and the decision
@@ -23,7 +23,7 @@ from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 from gt_plugin.traffic import selected
-from scripts.fetch_networks import default_dest, fetch_resco
+from gt_plugin.sumo.networks import default_dest, fetch_resco
 
 ARGS = ["--step-length", "0.1", "--collision.check-junctions", "true",
         "--collision.action", "warn", "--no-warnings", "true", "--seed", "0"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
@@ -47,10 +48,24 @@ def split_sumo_args(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
     return args, []
 
 
-def check_output_path(path: Path | None, flag: str, folder: bool = False) -> None:
-    """An output the command will write must have a folder to go in that it may write.
+def _can_write_in(folder: Path) -> str | None:
+    """Why a file cannot be made in ``folder`` (None: it can): tried, not guessed from
+    permission bits (root passes every access test, and /proc refuses anyway)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".gt_sumo_probe_", dir=folder)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    os.close(fd)
+    os.unlink(name)
+    return None
 
-    ``folder``: the path is itself a folder the command creates (its parent must exist).
+
+def check_output_path(path: Path | None, flag: str, folder: bool = False) -> None:
+    """An output the command will write must have a folder to go in that it may write; checked
+    before any work, by making (and removing) a file there.
+
+    ``folder``: the path is itself a folder the command creates (its parent must exist), or one
+    that exists and that it writes into.
 
     Raises
     ------
@@ -63,11 +78,17 @@ def check_output_path(path: Path | None, flag: str, folder: bool = False) -> Non
         raise UserError(f"{flag} {path}: exists and is not a folder")
     if not folder and path.is_dir():
         raise UserError(f"{flag} {path}: is a folder, not a file")
+    if folder and path.is_dir():
+        why = _can_write_in(path)
+        if why:
+            raise UserError(f"{flag} {path}: cannot write into it ({why})")
+        return
     parent = path.resolve().parent
     if not parent.is_dir():
         raise UserError(f"{flag} {path}: the folder {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise UserError(f"{flag} {path}: the folder {parent} is not writable")
+    why = _can_write_in(parent)
+    if why:
+        raise UserError(f"{flag} {path}: cannot write in the folder {parent} ({why})")
 
 
 def add_params_and_policy(ap: argparse.ArgumentParser) -> None:

@@ -14,7 +14,7 @@ import csv
 import sys
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from typing import IO, Any, Callable, Iterable, Iterator, Sequence, TypeVar
+from typing import IO, Callable, Iterable, Iterator, Sequence, TypeVar
 
 from gt_plugin.cli import UserError
 from gt_plugin.measure.trace import fmt
@@ -88,16 +88,14 @@ def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
         client.close()
 
 
-def map_local(fn: Callable[[T], R], tasks: Sequence[T], workers: int) -> list[R]:
-    """Every task's result, in task order, on ``workers`` local processes (a sweep's runner: a
-    task that raises stops the sweep)."""
-    def fail(task: T, exc: BaseException) -> Any:
-        raise exc
-
-    out: list[Any] = [None] * len(tasks)
-    for i, r in run_local(fn, tasks, workers, fail):
-        out[i] = r
-    return out
+def map_local(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
+              chunksize: int = 1) -> list[R]:
+    """Every task's result, in task order, on ``workers`` local processes, ``chunksize`` tasks
+    to a message (a sweep's runner: a task that raises stops the sweep)."""
+    if workers <= 1:
+        return [fn(t) for t in tasks]
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        return list(ex.map(fn, tasks, chunksize=chunksize))
 
 
 def ordered(results: Iterable[tuple[int, Row]], n: int) -> Iterator[Row]:

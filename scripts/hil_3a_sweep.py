@@ -12,9 +12,9 @@ from __future__ import annotations
 import argparse
 import collections
 import tempfile
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from gt_plugin.jobs import map_local
 from gt_plugin.data import scenario_path
 from gt_plugin.scenario import load_cases
 from gt_plugin.stages.hil import run_case_on_hil
@@ -48,8 +48,7 @@ def main() -> int:
                  if ms != default_ms]  # the default setting is already in the noise sweep
     jobs = [(label, c, s, n, ms) for label, n, ms in settings for c in cases
             for s in range(args.trials)]
-    with ProcessPoolExecutor(args.workers) as ex:
-        res = list(ex.map(_one, jobs, chunksize=4))
+    res = map_local(_one, jobs, args.workers, 4)
     print(f"{args.trials} seeded trials per setting (seeds 0..{args.trials - 1})")
     print("| setting | 3A collision | 3A outcomes | 1A deadlock | 1A outcomes |")
     print("|---|---|---|---|---|")

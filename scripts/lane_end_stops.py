@@ -19,7 +19,7 @@ from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 from gt_plugin.traffic import selected
-from scripts.fetch_networks import default_dest, fetch_resco
+from gt_plugin.sumo.networks import default_dest, fetch_resco
 
 STOP = re.compile(r"Vehicle '([^']+)' performs emergency stop at the end of lane")
 

@@ -16,9 +16,9 @@ import argparse
 import collections
 import csv
 import itertools
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from gt_plugin.jobs import map_local
 from gt_plugin.batch import TrialTask, run_trial, trial_seed
 from gt_plugin.data import scenario_path
 from gt_plugin.scenario import CaseSpec, load_cases
@@ -89,8 +89,7 @@ def main() -> int:
     cases = [by_id[c] for c in wanted]
     jobs = [(p, c, n, ms, k) for p in POLICIES for c in cases for n in NOISE for ms in LATENCY_MS
             for k in range(args.trials)]
-    with ProcessPoolExecutor(args.workers) as ex:
-        res = list(ex.map(_one, jobs, chunksize=8))
+    res = map_local(_one, jobs, args.workers, 8)
     counts: dict[tuple, collections.Counter] = collections.defaultdict(collections.Counter)
     for p, cid, n, ms, outcome in res:
         counts[(p, cid, n, ms)][outcome] += 1

@@ -14,8 +14,8 @@ from __future__ import annotations
 import argparse
 import itertools
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 
+from gt_plugin.jobs import map_local
 from gt_plugin.game import GameParams
 from gt_plugin.data import scenario_path
 from gt_plugin.measure.metrics import REST_SPEED_MPS
@@ -91,8 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     points = [dict(zip(keys, vals)) for vals in itertools.product(*GRID.values())]
     jobs = [(pt, args.scenarios) for pt in points]
     if args.workers > 1:
-        with ProcessPoolExecutor(args.workers) as ex:
-            results = list(ex.map(run_point, jobs, chunksize=8))
+        results = map_local(run_point, jobs, args.workers, 8)
     else:
         results = [run_point(j) for j in jobs]
     possible = [cid for cid in expected if cid not in IMPOSSIBLE]

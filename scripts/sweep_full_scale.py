@@ -6,7 +6,7 @@ prints, per value: collisions that involve a game vehicle, arrivals and mean tri
 SUMO's own model on the same demand, vehicles standing through the last 60 s, and the decision
 time per vehicle and step. The shipped value of each parameter is the one marked ``*``.
 
-    python -m scripts.fetch_networks
+    python -m gt_plugin.networks
     python -m scripts.sweep_full_scale --workers 2 > docs/results/sweep_full_scale.txt
 """
 
@@ -17,12 +17,12 @@ import math
 import sys
 import tempfile
 import tomllib
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from gt_plugin.jobs import map_local
 from gt_plugin.paramsets import shipped_sets
 from gt_plugin.traffic import TrafficTask, run_task
-from scripts.fetch_networks import default_dest, fetch_resco
+from gt_plugin.sumo.networks import default_dest, fetch_resco
 
 NETWORKS = ("cologne1_unsig", "cologne3")
 SHARES = (0.3, 1.0)
@@ -68,8 +68,7 @@ def main(argv: list[str] | None = None) -> int:
                          for s in SHARES]
         sumo = {(n, s): run_task(TrafficTask(str(cfgs[n]), 0, None, args.duration))
                 for n in NETWORKS for s in SHARES[:1]}
-        with ProcessPoolExecutor(args.workers) as ex:
-            results = list(ex.map(_job, jobs))
+        results = map_local(_job, jobs, args.workers)
     chosen = {**base["game"], **base["derive"]}
     print(f"full-scale sweep: one parameter at a time around the shipped set, --policy safe, "
           f"{args.duration:g} s, seed 0; SUMO's own model on the same demand for reference")

@@ -22,9 +22,9 @@ import argparse
 import collections
 import dataclasses
 import tempfile
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from gt_plugin.jobs import map_local
 from gt_plugin.data import scenario_path
 from gt_plugin.scenario import load_cases
 from gt_plugin.stages.hil import run_case_on_hil
@@ -57,28 +57,27 @@ def main() -> int:
     expected1 = {c.id: c.expected_outcome for c in sim_cases}
     hw_cases = load_cases(scenario_path("paper_hardware"))
     points = [dict(zip(GRID, vals)) for vals in __import__("itertools").product(*GRID.values())]
-    with ProcessPoolExecutor(args.workers) as ex:
-        table1 = list(ex.map(run_point, [(p, sim) for p in points], chunksize=8))
-        cands = [p for p, out in table1
-                 if all(out[c] == e for c, e in expected1.items() if c not in IMPOSSIBLE)]
-        passing = {point_key(p) for p in cands}
-        print(f"Table I (ideal): {len(cands)} of {len(points)} grid points keep all "
-              f"{len(expected1) - len(IMPOSSIBLE)} reproducible behaviours")
-        c3a = next(c for c in hw_cases if c.id == "3A")
-        jobs = [(p, c3a, s) for p in cands for s in range(args.trials)]
-        hits = collections.Counter(k for k, _, o in ex.map(_hil, jobs, chunksize=4)
-                                   if o == "collision")
-        shortlist = [p for p in cands if hits[point_key(p)] >= args.min_3a * args.trials]
-        print(f"hil 3A, {args.trials} seeds each: collision share per candidate: "
-              + ", ".join(f"{hits[point_key(p)]}/{args.trials}" for p in cands))
-        print(f"3A collides in >= {args.min_3a:.0%} of the trials: {len(shortlist)}")
-        jobs = [(p, c3a, s, 0.0) for p in shortlist for s in range(args.trials)]
-        exact_hits = collections.Counter(k for k, _, o in ex.map(_hil, jobs, chunksize=4)
-                                         if o == "collision")
-        shortlist = [p for p in shortlist if exact_hits[point_key(p)] == 0]
-        print(f"... of which 3A never collides with sensing errors off: {len(shortlist)}")
-        jobs = [(p, c, s) for p in shortlist for c in hw_cases for s in range(args.trials)]
-        results = list(ex.map(_hil, jobs, chunksize=4))
+    table1 = map_local(run_point, [(p, sim) for p in points], args.workers, 8)
+    cands = [p for p, out in table1
+             if all(out[c] == e for c, e in expected1.items() if c not in IMPOSSIBLE)]
+    passing = {point_key(p) for p in cands}
+    print(f"Table I (ideal): {len(cands)} of {len(points)} grid points keep all "
+          f"{len(expected1) - len(IMPOSSIBLE)} reproducible behaviours")
+    c3a = next(c for c in hw_cases if c.id == "3A")
+    jobs = [(p, c3a, s) for p in cands for s in range(args.trials)]
+    hits = collections.Counter(k for k, _, o in map_local(_hil, jobs, args.workers, 4)
+                               if o == "collision")
+    shortlist = [p for p in cands if hits[point_key(p)] >= args.min_3a * args.trials]
+    print(f"hil 3A, {args.trials} seeds each: collision share per candidate: "
+          + ", ".join(f"{hits[point_key(p)]}/{args.trials}" for p in cands))
+    print(f"3A collides in >= {args.min_3a:.0%} of the trials: {len(shortlist)}")
+    jobs = [(p, c3a, s, 0.0) for p in shortlist for s in range(args.trials)]
+    exact_hits = collections.Counter(k for k, _, o in map_local(_hil, jobs, args.workers, 4)
+                                     if o == "collision")
+    shortlist = [p for p in shortlist if exact_hits[point_key(p)] == 0]
+    print(f"... of which 3A never collides with sensing errors off: {len(shortlist)}")
+    jobs = [(p, c, s) for p in shortlist for c in hw_cases for s in range(args.trials)]
+    results = map_local(_hil, jobs, args.workers, 4)
     rows = []
     for p in shortlist:
         k = point_key(p)

@@ -53,7 +53,7 @@ RUN_WALL = ("decision_mean_us", "decision_p95_us", "decision_max_us")
 def network_configs() -> dict[str, Path]:
     """Every survey network's configuration, fetched when missing."""
     try:
-        from gt_plugin.networks import default_dest, fetch_resco, make_random
+        from gt_plugin.sumo.networks import default_dest, fetch_resco, make_random
     except ImportError:  # before the tool moved into the package
         from scripts.fetch_networks import default_dest, fetch_resco, make_random  # type: ignore
     dest = default_dest()

@@ -17,7 +17,7 @@ from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 from gt_plugin.traffic import TRAFFIC_COLUMNS, TrafficTask, run_task, selected
-from scripts.fetch_networks import default_dest, fetch_resco, make_random
+from gt_plugin.sumo.networks import default_dest, fetch_resco, make_random
 from tests.integration.helpers import GAME_TYPE, ROOT, write_case
 
 WALL = ("wall_s", "decision_us_per_vehicle_step")

@@ -3,7 +3,7 @@ mean time at which the first car clears the conflict point (the price of safety)
 
     python -m gt_plugin.batch paper_hardware --stage hil --trials 100 --output paper.csv
     python -m gt_plugin.batch paper_hardware --stage hil --trials 100 --policy safe --output safe.csv
-    python -m scripts.price_of_safety paper.csv safe.csv
+    python -m analysis.price_of_safety paper.csv safe.csv
 """
 
 from __future__ import annotations

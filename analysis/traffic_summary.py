@@ -3,7 +3,7 @@
     for net in cologne1 cologne3 ...; do for pol in safe paper; do
         python -m gt_plugin.traffic NETS/$net/$net.sumocfg --share 0.1,0.3,1 --policy $pol \\
             --output survey/${net}_$pol.csv; done; done
-    python -m scripts.traffic_summary survey/*.csv
+    python -m analysis.traffic_summary survey/*.csv
 """
 
 from __future__ import annotations

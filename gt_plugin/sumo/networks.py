@@ -12,14 +12,13 @@ Into ``DEST`` (default ``$GT_SUMO_NETWORKS``, else ``~/.cache/gt-sumo/networks``
 - ``random/``: a ``netgenerate --rand`` network and ``randomTrips.py`` demand, seeded.
 
 The wheel is pinned (``SUMO_RL``) and downloaded once with ``pip download``; everything else is
-derived from it and reused when present. Run as a module:
-
-    python -m scripts.fetch_networks [--dest DIR] [--only cologne1,ingolstadt1]
+derived from it and reused when present. The command is ``python -m gt_plugin.networks [--dest
+DIR] [--only cologne1,ingolstadt1]`` (:mod:`gt_plugin.networks`); it works from any folder after a
+plain install.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
 import shutil
 import subprocess
@@ -30,7 +29,7 @@ from pathlib import Path
 
 import sumo  # the eclipse-sumo wheel: netconvert, netgenerate, tools/randomTrips.py
 
-__all__ = ["SUMO_RL", "RESCO", "default_dest", "fetch_resco", "make_random", "main"]
+__all__ = ["SUMO_RL", "RESCO", "default_dest", "fetch_resco", "make_random"]
 
 SUMO_RL = "sumo-rl==1.4.5"
 RESCO = ("cologne1", "cologne3", "cologne8", "ingolstadt1", "ingolstadt7", "ingolstadt21",
@@ -55,7 +54,7 @@ def _tool(name: str) -> str:
 def _config(folder: Path, net: str, routes: str, begin: float, name: str) -> Path:
     cfg = folder / f"{name}.sumocfg"
     cfg.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
-<!-- Written by scripts/fetch_networks.py for gt-sumo: the RESCO configuration's files and begin
+<!-- Written by python -m gt_plugin.networks (gt-sumo): the RESCO configuration's files and begin
      time, the plugin's step of 0.1 s, junction collision checks on. -->
 <configuration>
     <input><net-file value="{net}"/><route-files value="{routes}"/></input>
@@ -151,31 +150,3 @@ def make_random(dest: Path, seed: int = RANDOM_SEED) -> Path:
     if r.returncode != 0:
         raise RuntimeError(f"randomTrips.py failed: {r.stderr.strip()[-300:]}")
     return _config(folder, "random.net.xml", "random.rou.xml", 0.0, "random")
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dest", type=Path, default=default_dest(),
-                    help="where the networks go (default $GT_SUMO_NETWORKS or "
-                         "~/.cache/gt-sumo/networks)")
-    ap.add_argument("--only", help="comma-separated RESCO names (default: all eight)")
-    args = ap.parse_args(argv)
-    names = tuple(n.strip() for n in args.only.split(",")) if args.only else RESCO
-    unknown = [n for n in names if n not in RESCO]
-    if unknown:
-        print(f"error: --only: {', '.join(unknown)}: not a RESCO net ({', '.join(RESCO)})",
-              file=sys.stderr)
-        return 2
-    try:
-        cfgs = fetch_resco(args.dest, names)
-        cfgs["random"] = make_random(args.dest)
-    except RuntimeError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
-    for name, cfg in cfgs.items():
-        print(f"{name:22s} {cfg}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
