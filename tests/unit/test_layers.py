@@ -150,3 +150,18 @@ def test_a_wrong_way_import_of_neighbouring_layers_fails():
                       ("gt_plugin.measure.fleet", "gt_plugin.sumo.world"),
                       ("gt_plugin.perception.views", "gt_plugin.measure.listener")):
         assert _layer(high) > _layer(low), (low, high)
+
+
+def test_only_the_view_builder_builds_views_and_encounters():
+    """One perception: every EgoView and Encounter of the code base comes from
+    gt_plugin.perception.views (tests aside)."""
+    for module, path in MODULES.items():
+        if module == "gt_plugin.perception.views":
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call):
+                f = node.func
+                name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(
+                    f, ast.Attribute) else ""
+                assert name not in ("EgoView", "Encounter"), \
+                    f"{module}:{node.lineno} builds an {name}"

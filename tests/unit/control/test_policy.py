@@ -175,3 +175,22 @@ def test_policies_by_name():
     assert make_policy("safe", NashController(P)).name == "safe"
     with pytest.raises(UnknownPolicyError, match="'bold' is not one of paper, safe"):
         make_policy("bold", NashController(P))
+
+
+def test_the_worked_example_of_a_new_rule_in_the_architecture_page_works():
+    """docs/architecture.md: a new rule is one class and one line; run its code as printed."""
+    from pathlib import Path
+
+    from gt_plugin.control import paper_rules
+
+    doc = (Path(__file__).resolve().parents[3] / "docs" / "architecture.md").read_text()
+    code = doc.split("### A worked example: a new rule", 1)[1].split("```python", 1)[1]
+    space: dict = {}
+    exec(code.split("```", 1)[0], space)  # noqa: S102 - our own document's example
+    rule = space["GentleNearJunctions"]()
+    gentle = Policy("gentle", tuple(paper_rules(NashController(P), PolicyOptions()) + [rule]))
+    paper = make_policy("paper", NashController(P))
+    near, far = view()._replace(junction_ahead_m=15.0), view()._replace(junction_ahead_m=50.0)
+    assert paper.decide(near).accel_mps2 > 2.0  # from rest the free game speeds up harder
+    assert gentle.decide(near).accel_mps2 == 2.0 and gentle.decide(near).note == rule.name
+    assert gentle.decide(far) == paper.decide(far)
