@@ -290,34 +290,41 @@ class PathScene:
 
 
 class PairScene:
-    """Two vehicles on straight lines crossing at one point at an angle; each one's distance to
-    the point along its line [world m] (the ideal and qlabs stages).
+    """Vehicles on straight lines through one conflict point, each with its heading; each one's
+    distance to the point along its line [world m] (the ideal and qlabs stages: a pair, or more).
 
     Parameters
     ----------
     knows
         What the stage's vehicles know.
-    angle_rad
-        The crossing angle.
+    headings
+        Each vehicle's travel direction [rad]; two meet at the angle between their directions.
     distances
-        Each vehicle's distance to the point (the other's as the ego knows it).
+        Each vehicle's distance to the point (the others' as the ego knows them).
     sightings
-        Each vehicle as the other knows it.
+        The other vehicles as the ego knows them.
     """
 
-    def __init__(self, knows: Knows, angle_rad: float, distances: Mapping[str, float],
-                 sightings: Mapping[str, Sighting]) -> None:
+    def __init__(self, knows: Knows, headings: Mapping[str, float],
+                 distances: Mapping[str, float], sightings: Mapping[str, Sighting]) -> None:
         self.knows = knows
-        self._angle = angle_rad
+        self._headings = headings
         self._distances = distances
         self._sightings = sightings
 
     def sighting(self, vehicle_id: str) -> Sighting:
         return self._sightings[vehicle_id]
 
+    def _angle(self, a: str, b: str) -> float:
+        diff = abs(self._headings[a] - self._headings[b]) % (2 * math.pi)
+        return 2 * math.pi - diff if diff > math.pi else diff
+
     def look(self, ego: EgoKnowledge) -> Look:
         d = self._distances
-        return Look(tuple(Meeting(oid, d[ego.vehicle_id], d[oid], self._angle)
-                          for oid in self._sightings if oid != ego.vehicle_id))
-
-
+        me = ego.vehicle_id
+        others = [oid for oid in self._sightings if oid != me]
+        mutual = tuple(MutualEncounter(a, b, d[a], d[b], self._angle(a, b))
+                       for n, a in enumerate(others) for b in others[n + 1:]
+                       if self._sightings[a].known and self._sightings[b].known)
+        return Look(tuple(Meeting(oid, d[me], d[oid], self._angle(me, oid)) for oid in others),
+                    mutual)

@@ -137,8 +137,8 @@ def pair_knowledge(me_id: str, other_id: str, me: VehicleState, other: VehicleSt
                         body.width_m * k, "", other_ctrl.is_game, False, role, pol, age_s,
                         bounds[2] * k, bounds[3] * k)
         d_other = other.distance_m * k
-    scene = PairScene(PAIR_KNOWS, angle, {me_id: me.distance_m * k, other_id: d_other},
-                      {other_id: seen})
+    scene = PairScene(PAIR_KNOWS, {me_id: 0.0, other_id: angle},
+                      {me_id: me.distance_m * k, other_id: d_other}, {other_id: seen})
     ego = EgoKnowledge(me_id, math.nan, me.speed_mps * k, body.length_m * k, body.width_m * k,
                        position_bound_m=bounds[0] * k, speed_bound_mps=bounds[1] * k,
                        brake_delay_s=braking[0], brake_decel_mps2=braking[1])
