@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+import pytest
+
 from gt_plugin.batch import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,3 +74,22 @@ obstacle = { controller = "nash", distance_m = 1.0 }
     args = [str(bad), "--stage", "sumo", "--workers", "1", "--output", str(out)]
     assert main(args) == 1
     assert main(args + ["--resume"]) == 1  # nothing left to run, but the file holds an error row
+
+
+@pytest.mark.parametrize("stage, cases, trials", [("sumo", "1A,3", 3), ("hil", "3A,4E", 2)])
+def test_resume_completes_a_cut_file_into_the_uninterrupted_one(tmp_path, stage, cases, trials):
+    """Byte for byte on the simulator stages too (with --no-timing): a resumed batch is the
+    batch that was never interrupted, wherever the file was cut."""
+    hw = ROOT / "scenarios" / "paper_hardware.toml"
+    sim = ROOT / "scenarios" / "paper_simulation.toml"
+    matrix = sim if stage == "sumo" else hw
+    full = tmp_path / "full.csv"
+    args = [str(matrix), "--stage", stage, "--only", cases, "--trials", str(trials),
+            "--workers", "2", "--no-timing", "--seed", "7"]
+    assert main(args + ["--output", str(full)]) == 0
+    data = full.read_bytes()
+    for cut in (len(data) // 2 + 3, data.index(b"\n", len(data) // 3) + 1):
+        part = tmp_path / f"part{cut}.csv"
+        part.write_bytes(data[:cut])
+        assert main(args + ["--output", str(part), "--resume"]) == 0
+        assert part.read_bytes() == data

@@ -115,3 +115,25 @@ def test_an_output_into_a_missing_folder_is_one_line(tmp_path, module, args):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "does not exist" in lines[0], r.stderr
     assert not target.parent.exists()
+
+
+def test_traci_gives_libsumos_rows_on_a_signalised_network_with_the_safe_policy(tmp_path):
+    """The path --gui takes, on a real network with traffic lights (the signal states the views
+    read come over the socket), full-scale parameters and the safe policy."""
+    from gt_plugin.sumo.networks import default_dest, fetch_resco
+    from tests.baseline.regenerate import config_begin_s
+
+    cfg = fetch_resco(default_dest(), ("cologne1",))["cologne1"]
+    end = config_begin_s(cfg) + 40.0
+    got = {}
+    for how in ("libsumo", "traci"):
+        out, trace = tmp_path / f"{how}.csv", tmp_path / f"{how}_trace.csv"
+        r = _cli("gt_plugin.run", str(cfg), "--share", "0.5", "--params", "full-scale",
+                 "--scale", "1", "--policy", "safe", "--seed", "0", "--end", repr(end),
+                 "--output", str(out), "--trace", str(trace),
+                 *(["--traci"] if how == "traci" else []))
+        assert r.returncode == 0, r.stderr
+        got[how] = (_rows(out), _rows(trace))
+    (_, out_rows), (_, trace_rows) = got["libsumo"]
+    assert len(out_rows) >= 5 and len(trace_rows) > 1000
+    assert got["traci"] == got["libsumo"]
