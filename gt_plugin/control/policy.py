@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import ClassVar, Protocol
 
 from gt_plugin.control.controllers import Controller, Mutual, Partner
 from gt_plugin.control.kinematics import stop_accel_mps2
@@ -168,9 +168,14 @@ class Draft:
 
 
 class Rule(Protocol):
-    """One step of a policy: reads the view, updates the draft."""
+    """One step of a policy: reads the view, updates the draft.
+
+    ``acts_alone``: whether the rule may change the draft (or its memory) when the view has no
+    encounter; a rule that says False is skipped for such views (it would do nothing). A rule
+    that does not say is always applied."""
 
     name: str
+    acts_alone: ClassVar[bool]
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         """Narrow the partners, set the command or cap it."""
@@ -189,14 +194,20 @@ class VehiclePolicy(Protocol):
 
 @dataclass(frozen=True)
 class Policy:
-    """A named chain of rules, applied in order to one :class:`Draft` per decision."""
+    """A named chain of rules, applied in order to one :class:`Draft` per decision (a view with
+    no encounter only through the rules that act alone: the others would change nothing)."""
 
     name: str
     rules: tuple[Rule, ...]
+    _alone: tuple[Rule, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_alone", tuple(r for r in self.rules
+                                                 if getattr(r, "acts_alone", True)))
 
     def decide(self, view: EgoView) -> Decision:
         d = Draft()
-        for rule in self.rules:
+        for rule in (self.rules if view.encounters else self._alone):
             rule.apply(view, d)
         return d.decision()
 
@@ -207,6 +218,7 @@ class SelectPartners:
 
     options: PolicyOptions = PolicyOptions()
     name: str = "select partners"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         margin = self.options.d_safe_margin_m
@@ -239,6 +251,7 @@ class WithinReach:
 
     params: GameParams
     name: str = "within reach"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         k = view.scale
@@ -277,6 +290,7 @@ class PlayGame:
     controller: Controller
     memory: GameMemory = field(default_factory=GameMemory)
     name: str = "play the game"
+    acts_alone: ClassVar[bool] = True
 
     def _at(self, v_desired: float | None) -> Controller:
         """The controller at the world's desired speed (one per value seen)."""
@@ -340,6 +354,7 @@ class Hold:
     """A held vehicle (a conflicting vehicle not known yet) accelerates at most 0."""
 
     name: str = "hold"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         if draft.held:
@@ -351,6 +366,7 @@ class Limits:
     """The command within the vehicle's accel and decel."""
 
     name: str = "limits"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         draft.accel_mps2 = min(max(draft.accel_mps2, -view.max_decel_mps2), view.max_accel_mps2)
@@ -362,6 +378,7 @@ class FollowDiverging:
     its way (SUMO's car-following does not see it under speed mode 55)."""
 
     name: str = "follow diverging"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         if view.diverging_gap_m < math.inf:

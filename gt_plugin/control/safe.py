@@ -68,6 +68,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 from gt_plugin.control.controllers import Controller
 from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
@@ -133,6 +134,7 @@ class WorldYields:
     """A world driver that will give way to the ego (:func:`world_yields`) is no partner."""
 
     name: str = "the world yields"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         for c in draft.candidates:
@@ -145,6 +147,7 @@ class PredictReports:
     """The game plays against where the other may be now: its report moved on by its age."""
 
     name: str = "predict reports"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         lat = view.uncertainty.latency_s
@@ -162,6 +165,7 @@ class InflateSafety:
 
     params: GameParams
     name: str = "inflate safety"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         unc = view.uncertainty
@@ -225,6 +229,7 @@ class BreakDeadlocks:
     options: LivenessOptions = LivenessOptions()
     memory: DeadlockMemory = field(default_factory=DeadlockMemory)
     name: str = "break deadlocks"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         t = view.time_s
@@ -307,6 +312,7 @@ class KeepClear:
     exit has no room for the vehicle, while it still can (``note = "keep clear"``)."""
 
     name: str = "keep clear"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         if not (view.exit_room_m < view.length_m and 0 < view.junction_ahead_m < math.inf):
@@ -340,6 +346,7 @@ class GiveWay:
     if it still can (``note = "give way"``)."""
 
     name: str = "give way"
+    acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         cap = math.inf
@@ -420,6 +427,7 @@ class SafetyFilter:
     options: SafetyOptions = SafetyOptions()
     memory: FirstMemory = field(default_factory=FirstMemory)
     name: str = "safety filter"
+    acts_alone: ClassVar[bool] = True
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         first = self.memory.first_over

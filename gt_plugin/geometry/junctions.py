@@ -207,8 +207,11 @@ class JunctionIndex:
     def __init__(self) -> None:
         self._inside: dict[str, list[Occupant]] = defaultdict(list)
         self._front: dict[str, dict[str, Occupant]] = defaultdict(dict)
+        self._lists: dict[str, tuple[Occupant, ...]] = {}  # asked for: kept until the next add
 
     def add(self, vehicle_id: str, passage: Passage, to_start_m: float) -> None:
+        if self._lists:
+            self._lists.clear()
         occ = Occupant(vehicle_id, passage, to_start_m)
         link = passage.link
         if to_start_m <= 0:
@@ -220,10 +223,14 @@ class JunctionIndex:
                 to_start_m == cur.to_start_m and vehicle_id < cur.vehicle_id):
             lanes[link.from_lane] = occ
 
-    def at(self, junction: str) -> Iterator[Occupant]:
+    def at(self, junction: str) -> tuple[Occupant, ...]:
         """Every occupant of the junction: those inside, then the front approacher of each lane."""
-        yield from self._inside.get(junction, ())
-        yield from self._front.get(junction, {}).values()
+        got = self._lists.get(junction)
+        if got is None:
+            inside = self._inside.get(junction)
+            front = self._front.get(junction)
+            got = self._lists[junction] = (*(inside or ()), *(front.values() if front else ()))
+        return got
 
 
 def passages_ahead(passages: Sequence[Passage], s_m: float, reach_m: float,

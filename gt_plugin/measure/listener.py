@@ -17,7 +17,15 @@ __all__ = ["VehicleSample", "DecisionSample", "StepSnapshot", "StepListener", "n
            "cleanup"]
 
 
-class VehicleSample(NamedTuple):
+class PoseReader(Protocol):
+    """Where a sample's pose and acceleration come from when they are read late (the world)."""
+
+    def pose(self, vehicle_id: str) -> tuple[float, float, float]: ...
+
+    def acceleration(self, vehicle_id: str) -> float: ...
+
+
+class VehicleSample:
     """One vehicle at the snapshot's time (world units: m, m/s; heading in rad, math convention).
 
     Attributes
@@ -38,19 +46,45 @@ class VehicleSample(NamedTuple):
     lane_id, lane_pos_m
         Its lane and its front bumper's position on it [m] ('' / NaN where the loop does not
         place it on a lane, as the hil loop between SUMO steps).
+
+    A loop may give ``pose`` and ``accel_mps2`` as None with a ``reader``: they are read from it
+    when first asked for (the SUMO loop: only for the vehicles a listener looks at).
     """
 
-    vehicle_id: str
-    controlled: bool
-    pose: tuple[float, float, float]
-    length_m: float
-    width_m: float
-    speed_mps: float
-    accel_mps2: float
-    path: Path | None
-    s_m: float
-    lane_id: str = ""
-    lane_pos_m: float = float("nan")
+    __slots__ = ("vehicle_id", "controlled", "_pose", "length_m", "width_m", "speed_mps",
+                 "_accel", "path", "s_m", "lane_id", "lane_pos_m", "_reader")
+
+    def __init__(self, vehicle_id: str, controlled: bool,
+                 pose: tuple[float, float, float] | None, length_m: float, width_m: float,
+                 speed_mps: float, accel_mps2: float | None, path: Path | None, s_m: float,
+                 lane_id: str = "", lane_pos_m: float = float("nan"),
+                 reader: PoseReader | None = None) -> None:
+        self.vehicle_id = vehicle_id
+        self.controlled = controlled
+        self._pose = pose
+        self.length_m = length_m
+        self.width_m = width_m
+        self.speed_mps = speed_mps
+        self._accel = accel_mps2
+        self.path = path
+        self.s_m = s_m
+        self.lane_id = lane_id
+        self.lane_pos_m = lane_pos_m
+        self._reader = reader
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        if self._pose is None:
+            assert self._reader is not None
+            self._pose = self._reader.pose(self.vehicle_id)
+        return self._pose
+
+    @property
+    def accel_mps2(self) -> float:
+        if self._accel is None:
+            assert self._reader is not None
+            self._accel = self._reader.acceleration(self.vehicle_id)
+        return self._accel
 
 
 class DecisionSample(NamedTuple):
@@ -99,6 +133,9 @@ class StepSnapshot(NamedTuple):
         The decisions taken at this step (the hil loop: since the last snapshot), in order.
     collisions
         (collider, victim, type) the simulator reported for the last step.
+    speeds
+        Every vehicle's speed [m/s] (a listener that needs speeds only reads them here; the
+        SUMO loop builds a vehicle's sample only when a listener asks for it).
     """
 
     time_s: float
@@ -106,6 +143,13 @@ class StepSnapshot(NamedTuple):
     vehicles: Mapping[str, VehicleSample]
     decisions: tuple[DecisionSample, ...]
     collisions: tuple[tuple[str, str, str], ...] = ()
+    speeds: Mapping[str, float] | None = None
+
+    def speed_of(self) -> Mapping[str, float]:
+        """Every vehicle's speed [m/s]."""
+        if self.speeds is not None:
+            return self.speeds
+        return {vid: v.speed_mps for vid, v in self.vehicles.items()}
 
 
 class StepListener(Protocol):

@@ -22,8 +22,6 @@ GRIDLOCK_WINDOW_S = 60.0  # a vehicle standing through the last this-many second
 class TrafficMeasure:
     """A step listener (and, for SUMO's own run, fed by hand) of the traffic figures."""
 
-    wants_poses = False  # speeds and collisions are all it reads: the loop skips the rest
-
     end_s: float
     game: set[str] = field(default_factory=set)
     pairs: dict[tuple[str, str], str] = field(default_factory=dict)
@@ -58,7 +56,7 @@ class TrafficMeasure:
 
     def step(self, snap: StepSnapshot) -> bool:
         self.collisions(snap.collisions)
-        self.speeds(snap.time_s, {vid: v.speed_mps for vid, v in snap.vehicles.items()})
+        self.speeds(snap.time_s, snap.speed_of())
         for d in snap.decisions:
             self.game.add(d.vehicle_id)
             self.decision_us += d.decision_us

@@ -23,7 +23,7 @@ from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
 from gt_plugin.geometry import ConflictCache, Path
-from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, passages_ahead
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
 __all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene", "PairScene",
@@ -179,11 +179,19 @@ class LinkScene:
 
     def look(self, ego: EgoKnowledge) -> Look:
         gid = ego.vehicle_id
-        s_me, half = ego.s_m, ego.length_m / 2
-        links, get = self._links, self._get
+        s_me, length = ego.s_m, ego.length_m
+        half = length / 2
+        reach = ego.reach_m
+        links, get, at = self._links, self._get, self._index.at
+        conflict = links.conflict
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap = math.inf, math.inf, math.inf
-        for mine in passages_ahead(self._passages[gid], s_me, ego.reach_m, ego.length_m):
+        for mine in self._passages[gid]:  # the passages ahead within reach, not yet left
+            if mine.s_start_m - s_me > reach:
+                break
+            mlink = mine.link
+            if mine.s_start_m + mlink.length_m + length < s_me:
+                continue
             if ahead == math.inf and mine.s_start_m > s_me:
                 # the next junction it has not entered: is there room beyond its exit? Only a
                 # slow vehicle that is already past the junction's start can block it (one still
@@ -191,42 +199,51 @@ class LinkScene:
                 ahead = mine.s_start_m - s_me
                 to_start = mine.s_start_m - (s_me + half)  # its front to the start
                 to_exit = mine.s_end_m - (s_me + half)  # ... and to the exit
-                lead = self._reads.leader(gid, to_exit + 2 * ego.length_m + 10.0)
+                lead = self._reads.leader(gid, to_exit + 2 * length + 10.0)
                 ahead_of_it = get(lead[0]) if lead is not None else None
                 if lead is not None and lead[1] > to_start and ahead_of_it is not None \
                         and ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
                     room = lead[1] - to_exit
-            my_state = self._state(mine)
-            for occ in self._index.at(mine.link.junction):
+            my_state = None
+            for occ in at(mlink.junction):
                 oid = occ.vehicle_id
                 if oid == gid:
                     continue
-                olink = occ.passage.link
-                if olink.from_lane == mine.link.from_lane and olink is not mine.link:
-                    # it left the ego's approach lane on another link: in the way until they part
-                    other = self.sighting(oid)
-                    rear_past = -occ.to_start_m - other.length_m / 2
-                    my_front = mine.s_start_m - (s_me + half)
-                    ahead_of_me = -occ.to_start_m > s_me - mine.s_start_m  # centre before mine
-                    if ahead_of_me and rear_past < links.apart_after(mine.link, olink):
-                        gap = min(gap, my_front + rear_past)
+                opas = occ.passage
+                olink = opas.link
+                if olink.from_lane == mlink.from_lane:
+                    if olink is not mlink:
+                        # it left the ego's approach lane on another link: in the way until they
+                        # part
+                        other = self.sighting(oid)
+                        rear_past = -occ.to_start_m - other.length_m / 2
+                        my_front = mine.s_start_m - (s_me + half)
+                        ahead_of_me = -occ.to_start_m > s_me - mine.s_start_m  # centre first
+                        if ahead_of_me and rear_past < links.apart_after(mlink, olink):
+                            gap = min(gap, my_front + rear_past)
                     continue
-                c = links.conflict(mine.link, olink)
+                c = conflict(mlink, olink)
                 if c is None:
                     continue
                 d_me = mine.s_start_m + c.s_a - s_me
                 prev = found.get(oid)
                 if prev is not None and prev[0].ego_distance_m <= d_me:
                     continue  # the nearest meeting with a vehicle is the one that matters
-                o_state = self._state(occ.passage)
+                if my_state is None:
+                    my_state = self._state(mine)
+                o_state = self._state(opas)
                 other = self.sighting(oid)
                 m = Meeting(oid, d_me, occ.to_start_m + c.s_b, c.angle_rad, c.band_a, c.band_b,
-                            my_state == "G" if mine.link.signalised else mine.link.major,
+                            my_state == "G" if mlink.signalised else mlink.major,
                             o_state == "G" if olink.signalised else olink.major,
                             my_state, o_state,
                             mine.s_start_m <= s_me or ego.lane_id.startswith(":"),
                             occ.to_start_m <= 0 or other.lane_id.startswith(":"))
-                found[oid] = (m, occ.passage, occ.to_start_m)
+                found[oid] = (m, opas, occ.to_start_m)
+        if not found:
+            if ahead == math.inf and gap == math.inf:
+                return NOTHING_AHEAD
+            return Look((), (), ahead, room, gap)
         mutual = []
         if len(found) > 1:
             items = list(found.values())
@@ -234,7 +251,7 @@ class LinkScene:
                 ma, pa, ta = items[a]
                 for b in range(a + 1, len(items)):
                     mb, pb, tb = items[b]
-                    c = links.conflict(pa.link, pb.link)
+                    c = conflict(pa.link, pb.link)
                     if c is not None:
                         mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
                                                       tb + c.s_b, c.angle_rad))

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from gt_plugin.control import EgoView, Encounter, Uncertainty
+from gt_plugin.control import EXACT, EgoView, Encounter, Uncertainty
 from gt_plugin.perception.knowledge import EgoKnowledge
 from gt_plugin.perception.scene import Look, Scene
 
@@ -59,34 +59,30 @@ def view_of(scene: Scene, ego: EgoKnowledge, scale: float, time_s: float,
             pos_bound = max(pos_bound, o.position_bound_m)
             speed_bound = max(speed_bound, o.speed_bound_mps)
             age = max(age, o.age_s)
+            # positional, in Encounter's field order (this is the hot path: keywords cost 3x)
             encounters.append(Encounter(
-                other_id=o.vehicle_id, ego_distance_m=m.ego_distance_m,
-                other_distance_m=m.other_distance_m, other_speed_mps=o.speed_mps,
-                crossing_angle_rad=m.angle_rad, other_length_m=o.length_m,
-                other_width_m=o.width_m, known=True,
-                ego_major=m.ego_major if rules else None,
-                other_major=m.other_major if rules else None,
-                ego_signal=m.ego_signal if signals else "",
-                other_signal=m.other_signal if signals else "",
-                other_inside=m.other_inside if inside else False, other_is_game=o.is_game,
-                ego_inside=m.ego_inside if inside else False,
-                other_keeps_rules=o.keeps_rules if rules and not o.is_game else False,
-                other_role=o.role, other_policy=o.policy,
-                ego_band_m=m.ego_band_m if shapes else None,
-                other_band_m=m.other_band_m if shapes else None))
+                o.vehicle_id, m.ego_distance_m, m.other_distance_m, o.speed_mps,  # id, d, d, v
+                m.angle_rad, o.length_m, o.width_m, True,  # angle, footprint, known
+                m.ego_major if rules else None, m.other_major if rules else None,
+                m.ego_signal if signals else "", m.other_signal if signals else "",
+                m.other_inside if inside else False,  # other_inside
+                o.is_game,  # other_is_game
+                m.ego_inside if inside else False,  # ego_inside
+                o.keeps_rules if rules and not o.is_game else False,  # other_keeps_rules
+                o.role, o.policy,  # other_role, other_policy
+                m.ego_band_m if shapes else None, m.other_band_m if shapes else None))
         else:
             encounters.append(Encounter(o.vehicle_id, m.ego_distance_m, math.nan, math.nan,
                                         m.angle_rad, o.length_m, o.width_m, known=False,
                                         other_is_game=o.is_game))
-    uncertainty = Uncertainty(ego.position_bound_m, ego.speed_bound_mps, pos_bound,
-                              speed_bound, age)
-    return EgoView(
-        vehicle_id=ego.vehicle_id, speed_mps=ego.speed_mps, length_m=ego.length_m,
-        width_m=ego.width_m, scale=scale, max_accel_mps2=ego.max_accel_mps2,
-        max_decel_mps2=ego.max_decel_mps2, encounters=tuple(encounters), mutual=look.mutual,
-        time_s=time_s, v_desired_mps=ego.v_desired_mps if knows.desired_speed else None,
-        junction_ahead_m=look.junction_ahead_m if knows.exit_room else math.inf,
-        exit_room_m=look.exit_room_m if knows.exit_room else math.inf,
-        diverging_gap_m=look.diverging_gap_m if knows.approach_lane else math.inf,
-        uncertainty=uncertainty, brake_delay_s=ego.brake_delay_s,
-        brake_decel_mps2=ego.brake_decel_mps2)
+    uncertainty = EXACT if not (ego.position_bound_m or ego.speed_bound_mps or pos_bound
+                                or speed_bound or age) else \
+        Uncertainty(ego.position_bound_m, ego.speed_bound_mps, pos_bound, speed_bound, age)
+    # positional, in EgoView's field order (the hot path)
+    return EgoView(ego.vehicle_id, ego.speed_mps, ego.length_m, ego.width_m, scale,
+                   ego.max_accel_mps2, ego.max_decel_mps2, tuple(encounters), look.mutual,
+                   time_s, ego.v_desired_mps if knows.desired_speed else None,  # v_desired
+                   look.junction_ahead_m if knows.exit_room else math.inf,  # junction_ahead
+                   look.exit_room_m if knows.exit_room else math.inf,  # exit_room
+                   look.diverging_gap_m if knows.approach_lane else math.inf,  # diverging_gap
+                   uncertainty, ego.brake_delay_s, ego.brake_decel_mps2)

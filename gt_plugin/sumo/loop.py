@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, NamedTuple
+from typing import Callable, Iterable, Iterator, Mapping, NamedTuple
 
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import Path, PathError, build_path, lane_path
@@ -38,7 +38,7 @@ from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkSce
 from gt_plugin.specs import parse_spec
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
 
-__all__ = ["LoopOptions", "run_loop"]
+__all__ = ["LoopOptions", "PhaseTimes", "run_loop"]
 
 
 @dataclass(frozen=True)
@@ -86,8 +86,63 @@ class _Here(NamedTuple):
     reach_m: float
 
 
+class PhaseTimes:
+    """Wall time of each phase of the loop [ns], summed over a run (the benchmarks read it).
+
+    Phases: ``read`` (observing every vehicle, rebuilding paths), ``index`` (places on paths, the
+    junction index), ``views`` (each game vehicle's view), ``decisions`` (the policies),
+    ``commands`` (setting speeds), ``listeners`` (the snapshots), ``sumo`` (SUMO's own step).
+    """
+
+    PHASES = ("read", "index", "views", "decisions", "commands", "listeners", "sumo")
+
+    def __init__(self) -> None:
+        self.ns = dict.fromkeys(self.PHASES, 0)
+        self.steps = 0
+        self.vehicle_steps = 0
+        self.game_steps = 0
+
+
+class _Samples(Mapping[str, VehicleSample]):
+    """This step's vehicles for the listeners, each sample built (its pose read) only when one
+    asks for it; valid until the world steps (the world does not move in between, so a pose read
+    late is the pose of the step)."""
+
+    def __init__(self, world: SumoWorld, obs: dict[str, VehicleObservation],
+                 tracks: dict[str, "_Track"], here: dict[str, "_Here"],
+                 games: dict[str, GameVehicle]) -> None:
+        self._world, self._obs, self._tracks, self._here, self._games = (world, obs, tracks,
+                                                                         here, games)
+        self._made: dict[str, VehicleSample] = {}
+
+    def __getitem__(self, vid: str) -> VehicleSample:
+        v = self._made.get(vid)
+        if v is None:
+            o = self._obs[vid]  # KeyError for a vehicle not in the world
+            h = self._here.get(vid)
+            v = self._made[vid] = VehicleSample(
+                vid, vid in self._games, None, o.length_m, o.width_m, o.speed_mps, None,
+                self._tracks[vid].path, h.s_m if h is not None else math.nan, o.lane_id,
+                o.lane_pos_m, self._world)
+        return v
+
+    def get(self, vid: str, default: VehicleSample | None = None  # type: ignore[override]
+            ) -> VehicleSample | None:
+        return self[vid] if vid in self._obs else default
+
+    def __contains__(self, vid: object) -> bool:
+        return vid in self._obs
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._obs)
+
+    def __len__(self) -> int:
+        return len(self._obs)
+
+
 def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepListener] = (),
-             clock_ns: Callable[[], int] = time.perf_counter_ns) -> float:
+             clock_ns: Callable[[], int] = time.perf_counter_ns,
+             phases: PhaseTimes | None = None) -> float:
     """Run the simulation to its end (or ``options.end_s``) with the game controllers in the loop.
 
     Parameters
@@ -100,6 +155,8 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         Step listeners, called after every step's commands with its snapshot, and at the end.
     clock_ns
         Times each decision.
+    phases
+        If given, the wall time of each phase is added to it (benchmarks).
 
     Returns
     -------
@@ -120,9 +177,6 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         end_s = world.end_time_s()  # the configuration's <end>: libsumo itself steps past it
     warm_up(options.params.base)
     active = list(listeners)
-    # poses and accelerations are read only for listeners that look at them (not the traffic
-    # experiment's counts, which need speeds only)
-    poses = any(getattr(ls, "wants_poses", True) for ls in active)
     games: dict[str, GameVehicle] = {}
     tracks: dict[str, _Track] = {}
     passages: dict[str, tuple[Passage, ...]] = {}
@@ -130,8 +184,11 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     links = LinkTable(world)
     approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
     widest = options.params.base  # the widest reach any game vehicle's model has
+    clock = time.perf_counter_ns if phases is not None else None
+    ns = phases.ns if phases is not None else {}
 
     while True:
+        t0 = clock() if clock else 0
         t = world.time_s()
         present = world.vehicle_ids()
         present_set = set(present)
@@ -153,7 +210,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             break
         if not present and world.min_expected() == 0:
             break
-        obs = world.observe_all(present, poses)
+        obs = world.observe_all(present, False)
         for vid, o in obs.items():
             tr = tracks.get(vid)
             if tr is None or tr.path is None or tr.path.offset_of(o.lane_id) is None:
@@ -170,7 +227,14 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 passages[vid] = tracks[vid].passages
             if not o.lane_id.startswith(":"):
                 approach[vid] = o.lane_id
+        if clock:
+            t1 = clock()
+            ns["read"] += t1 - t0
+            t0 = t1
         here, index = _index(obs, tracks, widest, scale)
+        if clock:
+            t1 = clock()
+            ns["index"] += t1 - t0
 
         def sight(vid: str) -> Sighting | None:
             o = obs.get(vid)
@@ -191,24 +255,46 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world)
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
+            if clock:
+                t0 = clock()
             me = obs[gid]
             h = here[gid]
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
+            # positional, in EgoKnowledge's order (the hot path): id, s, v, footprint, limits,
+            # lane, its bounds (exact), braking (as commanded), desired speed, reach
             view = view_of(scene, EgoKnowledge(gid, h.s_m, me.speed_mps, me.length_m,
                                                me.width_m, g.max_accel_mps2, g.max_decel_mps2,
-                                               me.lane_id, v_desired_mps=v_des,
-                                               reach_m=h.reach_m), scale, t)
-            t0 = clock_ns()
+                                               me.lane_id, 0.0, 0.0, 0.0, math.inf, v_des,
+                                               h.reach_m), scale, t)
+            t_view = clock_ns()
             d = g.policy.decide(view)
-            decision_us = (clock_ns() - t0) / 1000.0
+            t_decided = clock_ns()
             v_new = max(me.speed_mps + d.accel_mps2 * dt, 0.0)
             world.set_speed(gid, v_new)
+            if clock:
+                t1 = clock()
+                ns["views"] += t_view - t0
+                ns["decisions"] += t_decided - t_view
+                ns["commands"] += t1 - t_decided
             decisions.append(DecisionSample(gid, t, g.spec.controller, g.spec.role, view, d,
-                                            (v_new - me.speed_mps) / dt, decision_us))
+                                            (v_new - me.speed_mps) / dt,
+                                            (t_decided - t_view) / 1000.0))
+        if clock:
+            t0 = clock()
         if active:
-            notify(active, StepSnapshot(t, scale, _samples(obs, tracks, here, games),
-                                        tuple(decisions), tuple(world.collisions())))
+            notify(active, StepSnapshot(t, scale, _Samples(world, obs, tracks, here, games),
+                                        tuple(decisions), tuple(world.collisions()),
+                                        {vid: o.speed_mps for vid, o in obs.items()}))
+        if clock:
+            t1 = clock()
+            ns["listeners"] += t1 - t0
+            t0 = t1
         world.step()
+        if phases is not None:
+            ns["sumo"] += clock() - t0  # type: ignore[misc]
+            phases.steps += 1
+            phases.vehicle_steps += len(obs)
+            phases.game_steps += len(games)
     t_end = world.time_s()
     cleanup(active, t_end)
     return t_end
@@ -259,14 +345,3 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track], p: Gam
             if pas.s_start_m + pas.link.length_m + length >= s:
                 index.add(vid, pas, ahead)
     return here, index
-
-
-def _samples(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
-             here: dict[str, _Here], games: dict[str, GameVehicle]) -> dict[str, VehicleSample]:
-    out = {}
-    for vid, o in obs.items():
-        h = here.get(vid)
-        out[vid] = VehicleSample(vid, vid in games, o.centre_pose(), o.length_m, o.width_m,
-                                 o.speed_mps, o.accel_mps2, tracks[vid].path,
-                                 h.s_m if h is not None else math.nan, o.lane_id, o.lane_pos_m)
-    return out

@@ -295,6 +295,20 @@ class SumoWorld:
                                   v.getSpeed(vehicle_id), v.getAcceleration(vehicle_id), x, y,
                                   v.getAngle(vehicle_id), length, width)
 
+    def pose(self, vehicle_id: str) -> tuple[float, float, float]:
+        """The centre (x, y) [m] and heading [rad, math convention] of the vehicle's footprint."""
+        v = self._ls.vehicle
+        length = self._type(vehicle_id)[0]
+        x, y = v.getPosition(vehicle_id)
+        a = math.radians(v.getAngle(vehicle_id))
+        hx, hy = math.sin(a), math.cos(a)
+        half = length / 2
+        return x - half * hx, y - half * hy, math.atan2(hy, hx)
+
+    def acceleration(self, vehicle_id: str) -> float:
+        """The vehicle's acceleration in the last step [m/s^2]."""
+        return self._ls.vehicle.getAcceleration(vehicle_id)
+
     def observe_all(self, vehicle_ids: Sequence[str],
                     poses: bool = True) -> dict[str, VehicleObservation]:
         """Every listed vehicle's state (see :meth:`observe`).
