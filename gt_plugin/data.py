@@ -1,8 +1,10 @@
 """The data shipped with gt-sumo: the intersection network, its demo and examples, the matrices.
 
-They live in the repository's top-level ``sumo_net/`` and ``scenarios/`` folders, which are
-installed as packages of their own, so they are found through :mod:`importlib.resources` after
-any install (editable or not) and paths into the repository keep working.
+They live in the repository's top-level ``sumo_net/`` and ``scenarios/`` folders, which an install
+places inside the package, as ``gt_plugin.sumo_net`` and ``gt_plugin.scenarios`` (pyproject.toml's
+``package-dir``: nothing but gt_plugin and hil_bridge at the top of site-packages), so they are
+found through :mod:`importlib.resources` after any install, editable or not. In a checkout that is
+not installed (or was installed before that mapping) they are the repository's own folders.
 """
 
 from __future__ import annotations
@@ -18,10 +20,17 @@ class ShippedDataError(Exception):
     """Shipped data that cannot be found, or a scenario name that is not shipped."""
 
 
-def _folder(package: str) -> Path:
-    root = files(package)
+def _folder(name: str) -> Path:
+    try:
+        root = files(f"gt_plugin.{name}")
+    except ModuleNotFoundError:  # a checkout run from its root: the repository's folder itself
+        here = Path(__file__).resolve().parents[1] / name
+        if not here.is_dir():
+            raise ShippedDataError(f"the shipped data gt_plugin.{name} is not installed, and "
+                                   f"{here} is not there; reinstall gt-sumo") from None
+        return here
     if not isinstance(root, Path):  # e.g. a zipped install: SUMO needs real files
-        raise ShippedDataError(f"the shipped package {package!r} is not a folder on disk "
+        raise ShippedDataError(f"the shipped package gt_plugin.{name} is not a folder on disk "
                                f"({root!r}); install gt-sumo unzipped")
     return root
 
