@@ -13,8 +13,10 @@ Reads batch result files (and optionally the trace folders the batch wrote) and 
 - with ``--animate``, one GIF per stage and case: the junction from above, both footprints, the
   conflict point, each car's speed, the outcome in the title.
 
-It reads files only (pandas, matplotlib, Pillow for the GIFs); of the project it imports only the
-column lists and the QCar's footprint.
+It reads files only (pandas, matplotlib, Pillow for the GIFs); of the project it imports the
+column lists, the QCar's footprint and the output conventions of every command (``--out`` checked
+before any work, files it would replace refused unless ``--overwrite``, each written whole, a
+progress line while figures are drawn).
 """
 
 from __future__ import annotations
@@ -22,19 +24,23 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Iterator, Sequence
+from typing import IO, Iterator, Sequence
 
 import numpy as np
 import pandas as pd
 
+from gt_plugin.cli import UserError, add_overwrite, check_output_path, fail
 from gt_plugin.geometry import QCAR2_BODY  # the cars' footprint, for the animations
+from gt_plugin.jobs import Progress
 from gt_plugin.measure.trace import RESULT_COLUMNS, TRACE_COLUMNS  # column lists only
+from gt_plugin.resultfile import replaced_when_written
 from gt_plugin.stages import STAGE_NAMES  # names only: the registry imports no stage
 
 __all__ = ["main", "load_results", "NotAResultsFile"]
 
 PAPER = Path(__file__).resolve().parent / "paper"
 HARDWARE_ONLY_IDS = {"3A", "3B", "4E"}  # case ids that exist in Table II only
+MATRIX_TABLES = {"paper_simulation": "I", "paper_hardware": "II"}  # the shipped matrices' tables
 STAGE_ORDER = STAGE_NAMES
 
 
@@ -45,8 +51,10 @@ class NotAResultsFile(Exception):
 def load_results(paths: Sequence[Path]) -> pd.DataFrame:
     """Concatenate result files, tagging each row with its ``table`` (I or II) and ``source``.
 
-    A file is compared with Table II if it holds hil rows or a hardware-only case id (3A, 3B,
-    4E); otherwise with Table I.
+    A file that names its matrix (the batch's ``matrix`` column) of a shipped one is compared
+    with that matrix's table (``paper_simulation``: I, ``paper_hardware``: II); any other is
+    compared with Table II if it holds hil rows or a hardware-only case id (3A, 3B, 4E), else
+    with Table I.
 
     Raises
     ------
@@ -64,8 +72,13 @@ def load_results(paths: Sequence[Path]) -> pd.DataFrame:
         if missing:
             raise NotAResultsFile(f"{p}: not a results file (missing columns: "
                                   f"{', '.join(missing)})")
-        hardware = (df["stage"] == "hil").any() or df["scenario"].isin(HARDWARE_ONLY_IDS).any()
-        df["table"] = "II" if hardware else "I"
+        matrices = set(df["matrix"].astype(str)) if "matrix" in df.columns else set()
+        if len(matrices) == 1 and next(iter(matrices)) in MATRIX_TABLES:
+            df["table"] = MATRIX_TABLES[next(iter(matrices))]
+        else:
+            hardware = (df["stage"] == "hil").any() or \
+                df["scenario"].isin(HARDWARE_ONLY_IDS).any()
+            df["table"] = "II" if hardware else "I"
         # a policy other than the paper's is a stage of its own in every table: "hil/safe"
         other = df["policy"].astype(str) != "paper"
         df.loc[other, "stage"] = df.loc[other, "stage"] + "/" + df.loc[other, "policy"].astype(str)
@@ -217,10 +230,16 @@ def _read_trace(path: Path) -> pd.DataFrame:
     return tr
 
 
+def figure_name(table: str, stage: str, case: str, ext: str) -> str:
+    """The file name of a figure (``.png``) or animation (``.gif``) of one table, stage and case."""
+    return f"table{table}_{_file_stage(stage)}_{case}{ext}"
+
+
 def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
-               wanted: set[str] | None = None) -> list[Path]:
+               wanted: set[str] | None = None, progress: Progress | None = None) -> list[Path]:
     """One PNG per (table, stage, case) with a trace found (of the ``wanted`` case ids only, if
-    given); returns the files written."""
+    given), each written whole; returns the files written. ``progress`` advances by one a
+    figure."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -241,10 +260,13 @@ def plot_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
         ax_d.set_title(f"Table {table} case {case}, {stage}, trial {int(rep['trial'])}: "
                        f"{rep['outcome']} (paper: {rep['expected_outcome']})")
         fig.tight_layout()
-        png = out / f"table{table}_{_file_stage(stage)}_{case}.png"
-        fig.savefig(png, dpi=100)
+        png = out / figure_name(table, stage, case, ".png")
+        with replaced_when_written(png) as tmp:
+            fig.savefig(tmp, dpi=100)
         plt.close(fig)
         written.append(png)
+        if progress is not None:
+            progress.advance(png.name)
     return written
 
 
@@ -252,9 +274,11 @@ MAX_FRAMES = 40  # a GIF of a 20 s case: a frame every 0.5 s, a few hundred kB a
 
 
 def animate_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
-                  wanted: set[str] | None = None) -> list[Path]:
+                  wanted: set[str] | None = None, progress: Progress | None = None
+                  ) -> list[Path]:
     """One GIF per (table, stage, case) with a trace found: the junction from above, both
     footprints moving toward the conflict point, each car's speed, the outcome in the title.
+    Each is written whole; ``progress`` advances by one a GIF.
 
     The paper's cars cross at right angles (the obstacle comes from below) and are QCar 2s;
     distances in the traces are QCar metres on every stage. Returns the files written.
@@ -314,16 +338,20 @@ def animate_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
             return [*boxes.values(), label]
 
         anim = animation.FuncAnimation(fig, draw, frames=frames, blit=False)
-        gif = out / f"table{table}_{_file_stage(stage)}_{case}.gif"
-        anim.save(gif, writer=animation.PillowWriter(fps=max(1, round(len(frames) / 10))),
-                  dpi=60)
+        gif = out / figure_name(table, stage, case, ".gif")
+        with replaced_when_written(gif) as tmp:
+            anim.save(tmp, writer=animation.PillowWriter(fps=max(1, round(len(frames) / 10))),
+                      dpi=60)
         plt.close(fig)
         written.append(gif)
+        if progress is not None:
+            progress.advance(gif.name)
     return written
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for a file that is not a results file)."""
+def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for a file that is not a results file, an output
+    folder that cannot be written, or files it would replace without --overwrite)."""
     ap = argparse.ArgumentParser(
         prog="python -m analysis.report",
         description="Tables (tables.md) and figures from batch result files, beside the paper's "
@@ -337,12 +365,25 @@ def main(argv: Sequence[str] | None = None) -> int:
                          "stage and case, of the first trial with the case's commonest outcome")
     ap.add_argument("--animate", action="store_true",
                     help="with --traces: also one GIF per stage and case, the junction from "
-                         "above with both cars (Pillow's writer)")
+                         "above with both cars (Pillow's writer; a few seconds each)")
     ap.add_argument("--figures", metavar="IDS",
                     help="comma-separated case ids to draw (default: every case with a trace)")
+    add_overwrite(ap, "tables.md and the figures in --out")
     args = ap.parse_args(argv)
+    stream = progress_stream or sys.stderr
     try:
+        check_output_path(args.out, "--out", folder=True, parents=True)
         df = load_results(args.results)
+        wanted = {c.strip() for c in args.figures.split(",")} if args.figures else None
+        reps = list(_representatives(df, args.traces, wanted)) if args.traces else []
+        planned = [args.out / "tables.md"] + [
+            args.out / figure_name(t, st, c, ext) for t, st, c, _, _ in reps
+            for ext in ((".png", ".gif") if args.animate else (".png",))]
+        there = [p for p in planned if p.exists()]
+        if there and not args.overwrite:
+            raise UserError(f"--out {args.out}: already holds {there[0].name}"
+                            f"{f' and {len(there) - 1} more' if len(there) > 1 else ''} of what "
+                            "this report writes; give --overwrite to replace them")
         args.out.mkdir(parents=True, exist_ok=True)
         parts = ["# Results beside the paper", "",
                  "Ours: trial mean ± standard deviation; the paper's figure in brackets. "
@@ -352,18 +393,28 @@ def main(argv: Sequence[str] | None = None) -> int:
                                         key=lambda kv: (kv[0][0], _stage_key(kv[0][1]))):
             parts.append(table_md(g, table, stage))
         parts.append(comparison_md(df))
-        wanted = {c.strip() for c in args.figures.split(",")} if args.figures else None
-        pngs = plot_cases(df, args.traces, args.out, wanted) if args.traces else []
-        gifs = animate_cases(df, args.traces, args.out, wanted) \
-            if args.traces and args.animate else []
+        pngs: list[Path] = []
+        gifs: list[Path] = []
+        if reps:
+            progress = Progress(len(reps), "figures", stream, "report")
+            try:
+                pngs = plot_cases(df, args.traces, args.out, wanted, progress)
+            finally:
+                progress.close()
+            if args.animate:
+                progress = Progress(len(reps), "animations", stream, "report", every_s=15.0)
+                try:
+                    gifs = animate_cases(df, args.traces, args.out, wanted, progress)
+                finally:
+                    progress.close()
         if pngs:  # only what this run wrote: every link in tables.md resolves
             parts += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in pngs] + [""]
         if gifs:
             parts += ["## Animations", ""] + [f"![{p.stem}]({p.name})" for p in gifs] + [""]
-        (args.out / "tables.md").write_text("\n".join(parts), encoding="utf-8")
-    except NotAResultsFile as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        with replaced_when_written(args.out / "tables.md") as tmp:
+            tmp.write_text("\n".join(parts), encoding="utf-8")
+    except (NotAResultsFile, UserError) as exc:
+        return fail(exc)
     print(f"wrote {args.out / 'tables.md'}, {len(pngs)} figure(s) and {len(gifs)} animation(s)")
     return 0
 

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import tempfile
 from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import IO, TYPE_CHECKING, Sequence
 
 from gt_plugin.control import POLICY_NAMES
 from gt_plugin.game import GameParams
@@ -21,7 +22,8 @@ if TYPE_CHECKING:  # the port to SUMO is imported when a world starts, not befor
     from gt_plugin.sumo.world import SumoWorld
 
 __all__ = ["UserError", "one_line", "split_sumo_args", "check_output_path", "fail",
-           "add_params_and_policy", "add_viewer", "fixed_params", "start_world"]
+           "add_params_and_policy", "add_viewer", "fixed_params", "start_world", "kernels_cold",
+           "compile_kernels_if_cold", "add_overwrite", "absolute_sumo_args"]
 
 
 class UserError(Exception):
@@ -48,6 +50,33 @@ def split_sumo_args(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
     return args, []
 
 
+# SUMO's options that take file names: --net-file, --route-files, --fcd-output, --error-log ...
+# (their short forms too); --output-prefix (a prefix) and --no-step-log (a switch) are left alone
+_PATH_OPTION = re.compile(r"^(-[cnra]|--(?!no-)[\w.-]*(file|files|output|log))$")
+
+
+def absolute_sumo_args(args: Sequence[str]) -> list[str]:
+    """SUMO's own options with the file names they carry made absolute (against this folder), so
+    that a worker running in another folder, or on another machine with the files at the same
+    paths, reads and writes the same files. Values in ``--name=value`` form are handled too."""
+    out: list[str] = []
+    takes_path = False
+    for a in args:
+        if takes_path and not a.startswith("-"):
+            a = _absolute_list(a)
+        elif a.startswith("--") and "=" in a:
+            name, value = a.split("=", 1)
+            if _PATH_OPTION.match(name):
+                a = f"{name}={_absolute_list(value)}"
+        takes_path = bool(_PATH_OPTION.match(a))
+        out.append(a)
+    return out
+
+
+def _absolute_list(value: str) -> str:
+    return ",".join(os.path.abspath(os.path.expanduser(p)) if p else p for p in value.split(","))
+
+
 def _can_write_in(folder: Path) -> str | None:
     """Why a file cannot be made in ``folder`` (None: it can): tried, not guessed from
     permission bits (root passes every access test, and /proc refuses anyway)."""
@@ -60,12 +89,14 @@ def _can_write_in(folder: Path) -> str | None:
     return None
 
 
-def check_output_path(path: Path | None, flag: str, folder: bool = False) -> None:
+def check_output_path(path: Path | None, flag: str, folder: bool = False,
+                      parents: bool = False) -> None:
     """An output the command will write must have a folder to go in that it may write; checked
-    before any work, by making (and removing) a file there.
+    before any work, by making (and removing) a file there. Nothing is left behind.
 
-    ``folder``: the path is itself a folder the command creates (its parent must exist), or one
-    that exists and that it writes into.
+    ``folder``: the path is itself a folder the command creates (its parent must exist, or with
+    ``parents`` its nearest existing ancestor, which the command then creates it in), or one that
+    exists and that it writes into.
 
     Raises
     ------
@@ -84,11 +115,54 @@ def check_output_path(path: Path | None, flag: str, folder: bool = False) -> Non
             raise UserError(f"{flag} {path}: cannot write into it ({why})")
         return
     parent = path.resolve().parent
+    if folder and parents:
+        while not parent.exists() and parent != parent.parent:
+            parent = parent.parent
+        if not parent.is_dir():
+            raise UserError(f"{flag} {path}: {parent} is not a folder")
     if not parent.is_dir():
         raise UserError(f"{flag} {path}: the folder {parent} does not exist")
     why = _can_write_in(parent)
     if why:
         raise UserError(f"{flag} {path}: cannot write in the folder {parent} ({why})")
+
+
+def kernels_cold() -> bool:
+    """Whether numba must compile the decision kernels before the first decision: a kernel of
+    ``gt_plugin.game`` without a fresh entry in numba's on-disk cache (none yet, or one made for
+    another version of its source). Read from numba's cache index, without compiling."""
+    import gt_plugin.game.kernels as kernels
+    import gt_plugin.game.nplayer as nplayer
+    from numba.core.registry import CPUDispatcher
+
+    seen: set[int] = set()
+    for module in (kernels, nplayer):
+        for f in vars(module).values():
+            if not isinstance(f, CPUDispatcher) or id(f) in seen:
+                continue
+            seen.add(id(f))
+            try:
+                # numba's own reader: empty when the index is missing, stale or another version's
+                if not f._cache._cache_file._load_index():  # type: ignore[attr-defined]
+                    return True
+            except Exception:  # a numba without this layout: say nothing rather than guess
+                return False
+    return False
+
+
+def compile_kernels_if_cold(params: GameParams, stream: IO[str] | None = None) -> bool:
+    """On a cold cache (:func:`kernels_cold`), say so in one line on ``stream`` (stderr) and
+    compile every kernel here, once, before any worker or timed loop starts; returns whether it
+    did. A warm cache costs nothing here: each loop loads its kernels itself."""
+    if not kernels_cold():
+        return False
+    out = stream or sys.stderr
+    print("gt-sumo: compiling the decision kernels (first use of this install, about 30 s; "
+          "cached for later runs)", file=out, flush=True)
+    from gt_plugin.game import warm_up
+
+    warm_up(params)
+    return True
 
 
 def add_params_and_policy(ap: argparse.ArgumentParser) -> None:
@@ -131,6 +205,13 @@ def start_world(config: Path, sumo_args: list[str], traci: bool = False, gui: bo
         raise UserError(str(exc)) from None
     except SumoStartError as exc:
         raise UserError(f"{config}: SUMO refused to start: {exc}") from None
+
+
+def add_overwrite(ap: argparse.ArgumentParser, what: str = "the output files") -> None:
+    """``--overwrite``: replace an existing output (refused without it, in one line)."""
+    ap.add_argument("--overwrite", action="store_true",
+                    help=f"replace {what} if they exist (without it an existing one is refused "
+                         "before any work); the new file takes its place only once complete")
 
 
 def add_viewer(ap: argparse.ArgumentParser) -> None:

@@ -14,7 +14,7 @@ import csv
 import sys
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from typing import IO, Callable, Iterable, Iterator, Sequence, TypeVar
+from typing import IO, Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 from gt_plugin.cli import UserError
 from gt_plugin.measure.trace import fmt
@@ -59,7 +59,8 @@ def run_local(fn: Callable[[T], Row], tasks: Sequence[T], workers: int,
 
 def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
              on_error: Callable[[T, BaseException], Row]) -> Iterator[tuple[int, Row]]:
-    """The same on a running Dask distributed scheduler.
+    """The same on a running Dask distributed scheduler, connected to at once (a scheduler that
+    cannot be reached fails before anything is written).
 
     Raises
     ------
@@ -68,13 +69,19 @@ def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
     """
     try:
         from distributed import Client
-        from distributed import as_completed as dask_completed
     except ImportError:
         raise UserError("--scheduler needs Dask: pip install 'gt-sumo[dask]'") from None
     try:
         client = Client(address, timeout="10s")
     except OSError as exc:
         raise UserError(f"--scheduler {address}: cannot connect: {exc}") from None
+    return _dask_results(client, fn, tasks, on_error)
+
+
+def _dask_results(client, fn: Callable[[T], Row], tasks: Sequence[T],  # type: ignore[no-untyped-def]
+                  on_error: Callable[[T, BaseException], Row]) -> Iterator[tuple[int, Row]]:
+    from distributed import as_completed as dask_completed
+
     try:
         futures = client.map(fn, list(tasks), pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
@@ -111,31 +118,87 @@ def ordered(results: Iterable[tuple[int, Row]], n: int) -> Iterator[Row]:
 
 
 class Progress:
-    """One status line on a terminal (done of total, what now, elapsed, remaining); silent
-    otherwise."""
+    """How far a long job is, on ``stream`` (stderr): one status line redrawn in place on a
+    terminal; otherwise a plain line every ``every_s`` seconds (a log or a pipe gets a few lines,
+    not a bar's redraws).
 
-    def __init__(self, total: int, what: str, stream: IO[str]) -> None:
-        self.total, self.what, self.stream = total, what, stream
-        self.on = stream.isatty()
-        self.done = 0
-        self.t0 = time.monotonic()
+    Parameters
+    ----------
+    total
+        How much there is to do (tasks, or simulated seconds); None when unknown.
+    what
+        What is counted, after the figures ("trials of 9 cases", "s simulated").
+    stream
+        Where it goes.
+    name
+        The command, at the start of each plain line.
+    every_s
+        Seconds between plain lines.
+    clock
+        Monotonic seconds (a test's own clock).
+    """
 
-    def tick(self, now: str) -> None:
-        self.done += 1
-        if not self.on:
-            return
-        el = time.monotonic() - self.t0
-        rem = el / self.done * (self.total - self.done)
-        width = 24
-        fill = int(width * self.done / max(self.total, 1))
-        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} "
-                          f"{self.what} (now {now}), elapsed {_clock(el)}, remaining "
-                          f"{_clock(rem)} ")
-        self.stream.flush()
+    REDRAW_S = 0.2  # a terminal line is redrawn at most this often
+
+    def __init__(self, total: float | None, what: str, stream: IO[str], name: str = "gt-sumo",
+                 every_s: float = 30.0, clock: Callable[[], float] = time.monotonic) -> None:
+        self.total, self.what, self.stream, self.name = total, what, stream, name
+        self.every_s, self.clock = every_s, clock
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.done = 0.0
+        self.last = ""
+        self.t0 = clock()
+        self._shown_at = self.t0
+        self._drawn = False
+
+    def advance(self, last: str = "", by: float = 1.0) -> None:
+        """``by`` more is done; ``last`` names what just finished."""
+        self.reach(self.done + by, last)
+
+    def reach(self, done: float, last: str = "") -> None:
+        """``done`` of the total is done."""
+        self.done = done
+        if last:
+            self.last = last
+        now = self.clock()
+        finished = self.total is not None and done >= self.total
+        if self.tty:
+            if finished or now - self._shown_at >= self.REDRAW_S or not self._drawn:
+                self.stream.write("\r" + self._line(now, bar=True) + " ")
+                self.stream.flush()
+                self._shown_at, self._drawn = now, True
+        elif now - self._shown_at >= self.every_s and not finished:
+            self.stream.write(f"{self.name}: {self._line(now, bar=False)}\n")
+            self.stream.flush()
+            self._shown_at = now
+
+    def _line(self, now: float, bar: bool) -> str:
+        el = now - self.t0
+        head = f"{_num(self.done)}/{_num(self.total)}" if self.total else _num(self.done)
+        parts = [f"{head} {self.what}"]
+        if bar and self.total:
+            width = 24
+            fill = int(width * min(self.done / self.total, 1.0))
+            parts[0] = f"[{'#' * fill}{'.' * (width - fill)}] {parts[0]}"
+        if self.last:
+            parts.append(f"last done: {self.last}")
+        parts.append(f"elapsed {_clock(el)}")
+        if self.total and self.done > 0:
+            parts.append(f"remaining {_clock(el / self.done * max(self.total - self.done, 0))}")
+        return ", ".join(parts)
 
     def close(self) -> None:
-        if self.on:
+        """End the terminal line."""
+        if self.tty and self._drawn:
             self.stream.write("\n")
+            self.stream.flush()
+            self._drawn = False
+
+
+def _num(x: float | None) -> str:
+    if x is None:
+        return "?"
+    return str(int(x)) if float(x).is_integer() else f"{x:.1f}"
 
 
 def _clock(s: float) -> str:
@@ -143,42 +206,54 @@ def _clock(s: float) -> str:
     return f"{m}:{sec:02d}"
 
 
-def write_in_order(results: Iterable[tuple[int, Row]], n: int, writer: csv.DictWriter,
-                   out: IO[str], progress: Progress, now: Callable[[Row], str]) -> int:
-    """Write every row in task order, flushed as soon as all earlier ones are in (a killed run
-    loses nothing written), ticking ``progress`` with ``now(row)``; returns how many rows carry
-    an error. The progress line is closed whatever happens."""
-    failed = 0
+def write_in_order(results: Iterable[tuple[int, Row]], n: int, write: Callable[[Row], None],
+                   progress: Progress, label: Callable[[Row], str]) -> list[Row]:
+    """Write every row in task order, each as soon as all earlier ones are in (a killed run loses
+    nothing written), advancing ``progress`` as each arrives (``label(row)`` names it); returns
+    the rows written. The progress line is closed whatever happens."""
+    written: list[Row] = []
+    pending: dict[int, Row] = {}
     try:
-        for row in ordered(results, n):
-            writer.writerow(row)
-            out.flush()
-            failed += bool(row["error"])
-            progress.tick(now(row))
+        for idx, row in results:
+            progress.advance(label(row))
+            pending[idx] = row
+            while len(written) in pending:
+                r = pending.pop(len(written))
+                write(r)
+                written.append(r)
     finally:
         progress.close()
-    return failed
+    assert len(written) == n and not pending
+    return written
 
 
 def run_table(fn: Callable[[T], Row], tasks: Sequence[T], columns: Sequence[str],
-              out: IO[str], write_header: bool, on_error: Callable[[T, BaseException], Row],
-              workers: int = 1, scheduler: str | None = None, what: str = "runs",
-              now: Callable[[Row], str] = lambda row: "",
-              progress_stream: IO[str] | None = None) -> int:
-    """Run every task and write its row to ``out`` in task order (the header first if asked),
-    on local processes or the Dask scheduler at ``scheduler``; returns how many rows carry an
-    error.
+              out: IO[str], on_error: Callable[[T, BaseException], Row],
+              write_header: bool = True, extra: Mapping[str, str] | None = None,
+              workers: int = 1, scheduler: str | None = None,
+              progress: Progress | None = None,
+              label: Callable[[Row], str] = lambda row: "") -> list[Row]:
+    """Run every task and write its row to ``out`` in task order (the header first if asked,
+    ``extra``'s columns added to every row: the file's provenance), each row flushed; on local
+    processes or the Dask scheduler at ``scheduler``. Returns the rows written.
 
     Raises
     ------
     UserError
         Dask is missing or its scheduler cannot be reached.
     """
+    source = (run_dask(fn, tasks, scheduler, on_error) if scheduler
+              else run_local(fn, tasks, workers, on_error))
     writer = csv.DictWriter(out, fieldnames=list(columns))
     if write_header:
         writer.writeheader()
         out.flush()
-    source = (run_dask(fn, tasks, scheduler, on_error) if scheduler
-              else run_local(fn, tasks, workers, on_error))
-    progress = Progress(len(tasks), what, progress_stream or sys.stderr)
-    return write_in_order(source, len(tasks), writer, out, progress, now)
+    add = dict(extra or {})
+
+    def write(row: Row) -> None:
+        row.update(add)
+        writer.writerow(row)
+        out.flush()
+
+    return write_in_order(source, len(tasks), write,
+                          progress or Progress(len(tasks), "tasks", sys.stderr), label)

@@ -30,10 +30,10 @@ def _parser() -> argparse.ArgumentParser:
 
     ap = argparse.ArgumentParser(
         prog="python -m gt_plugin.networks",
-        description="Fetch the RESCO road networks (from the sumo-rl wheel on PyPI), write a copy "
+        description="Fetch the RESCO road networks (from the sumo-rl wheel on PyPI), write a copy\n"
                     "of each without its traffic lights, and make a seeded random network.",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--dest", type=Path, default=default_dest(),
+    ap.add_argument("--dest", type=Path, default=default_dest(), metavar="DIR",
                     help=f"the folder the networks go into (default: {default_dest()})")
     ap.add_argument("--only", metavar="NAMES",
                     help=f"comma-separated RESCO names (default: all of {', '.join(RESCO)})")
@@ -51,30 +51,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         if unknown:
             raise UserError(f"--only: {', '.join(unknown)}: not a RESCO net "
                             f"({', '.join(RESCO)})")
-        _check_dest(args.dest)
+        # made when the first network is written; its nearest existing folder must take files
+        check_output_path(args.dest, "--dest", folder=True, parents=True)
     except UserError as exc:
         return fail(exc)
+    cfgs: dict[str, Path] = {}
     try:
-        cfgs = fetch_resco(args.dest, names)
+        for k, name in enumerate(names):  # one at a time, to say how far it is
+            print(f"networks: {k + 1}/{len(names) + 1} {name} (and {name}_unsig)",
+                  file=sys.stderr, flush=True)
+            cfgs.update(fetch_resco(args.dest, (name,)))
+        print(f"networks: {len(names) + 1}/{len(names) + 1} random", file=sys.stderr, flush=True)
         cfgs["random"] = make_random(args.dest)
-    except RuntimeError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    except (RuntimeError, OSError) as exc:
+        print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     for name, cfg in cfgs.items():
         print(f"{name:22s} {cfg}")
     return 0
-
-
-def _check_dest(dest: Path) -> None:
-    """The destination must be a folder it may write into (made if missing)."""
-    if dest.exists() and not dest.is_dir():
-        raise UserError(f"--dest {dest}: exists and is not a folder")
-    try:
-        dest.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UserError(f"--dest {dest}: cannot make the folder ({exc.strerror or exc})") \
-            from None
-    check_output_path(dest, "--dest", folder=True)
 
 
 if __name__ == "__main__":

@@ -2,24 +2,28 @@
 
 With no configuration it runs the shipped demonstration (the paper's case 2A pair and two
 background cars on the shipped intersection). Exit codes: 0 done (collisions are results, reported,
-not errors), 2 bad input. User errors print one line on stderr and no traceback; rows already
-written are kept.
+not errors), 2 bad input, 130 interrupted. User errors print one line on stderr and no traceback;
+rows already written are kept. ``--output`` and ``--trace`` follow :mod:`gt_plugin.outputs`: an
+existing file is refused unless ``--overwrite``, each is renamed into place when the run ends, and
+every ``--output`` row records what made it.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
-                           fail, split_sumo_args, start_world)
+from gt_plugin.cli import (UserError, add_overwrite, add_params_and_policy, add_viewer,
+                           compile_kernels_if_cold, fail, split_sumo_args, start_world)
+from gt_plugin.control import GAME_CONTROLLER_NAMES, ROLE_NAMES, controller_kind
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
-from gt_plugin.outputs import RunOutputs, print_summary
+from gt_plugin.outputs import RunOutputs, SimProgress, print_summary, run_provenance
 from gt_plugin.paramsets import ParamSetError, load_params
-from gt_plugin.control import GAME_CONTROLLER_NAMES, ROLE_NAMES, controller_kind
+from gt_plugin.resultfile import claim, params_provenance
 from gt_plugin.specs import ShareAssignment, SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
 from gt_plugin.sumo.loop import LoopOptions, run_loop
@@ -35,8 +39,12 @@ def _parser() -> argparse.ArgumentParser:
         epilog="Options after '--' go to SUMO unchanged, e.g. -- --fcd-output fcd.xml")
     ap.add_argument("config", nargs="?", type=Path,
                     help="the .sumocfg file (default: the shipped demonstration)")
-    ap.add_argument("--output", type=Path, help="append one row per game vehicle to this CSV")
-    ap.add_argument("--trace", type=Path, help="write one row per vehicle per step to this CSV")
+    ap.add_argument("--output", type=Path,
+                    help="write one row per game vehicle to this CSV, with what made it (an "
+                         "existing file is refused unless --overwrite)")
+    ap.add_argument("--trace", type=Path,
+                    help="write one row per game vehicle per decision to this CSV")
+    add_overwrite(ap, "--output and --trace")
     ap.add_argument("--seed", type=int,
                     help="SUMO's random seed, and the draw of --share (default: the "
                          "configuration's seed for SUMO, 0 for the draw)")
@@ -69,6 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _run(args, extra)
     except UserError as exc:
         return fail(exc)
+    except KeyboardInterrupt:
+        return 130
 
 
 def _run(args: argparse.Namespace, extra: list[str]) -> int:
@@ -76,8 +86,10 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         raise UserError(f"--scale {args.scale}: must be a finite number > 0")
     if args.end is not None and not (args.end > 0 and math.isfinite(args.end)):
         raise UserError(f"--end {args.end}: must be a finite number > 0")
-    check_output_path(args.output, "--output")
-    check_output_path(args.trace, "--trace")
+    for flag, path in (("--output", args.output), ("--trace", args.trace)):
+        claim(path, flag, args.overwrite)
+    if args.output and args.trace and args.output.resolve() == args.trace.resolve():
+        raise UserError(f"--output and --trace name the same file, {args.output}")
     assign = _assignment(args)
     try:
         pset = load_params(args.params)
@@ -94,25 +106,36 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         sumo_args += ["--end", str(args.end)]
     world = start_world(cfg.path, sumo_args + extra, args.traci, args.gui)
     outputs: RunOutputs | None = None
+    keep = True
     try:
         step = world.step_length_s()
         if abs(step - base.dt_s) > 1e-9:
             raise UserError(f"{cfg.path}: step length {step} s, but the controllers decide every "
                             f"dt_s = {base.dt_s} s; set <step-length value=\"{base.dt_s}\"/>")
-        outputs = RunOutputs(cfg.path, args.output, args.trace)
+        outputs = RunOutputs(cfg.path, args.output, args.trace, run_provenance(
+            "sumo", args.policy, *params_provenance(args.params), args.scale, args.seed, extra,
+            share=args.share, end_s=args.end))
         begin_t = world.time_s()
+        end = args.end if args.end is not None else world.end_time_s()
+        compile_kernels_if_cold(base)
+        progress = SimProgress(begin_t, end if end and end > 0 else None, sys.stderr, "gt-sumo")
         try:
             end_t = run_loop(world, LoopOptions(scale=args.scale, params=pset, end_s=args.end,
                                                 policy=args.policy, assign=assign),
-                             outputs.listeners)
+                             [*outputs.listeners, progress])
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
+    except BaseException as exc:
+        # bad input found mid-run: the rows finished so far are kept, whole; interrupted: the
+        # previous files stay as they were
+        keep = isinstance(exc, Exception)
+        raise
     finally:
         if outputs is not None:
-            outputs.close()
+            outputs.close(keep)
         world.close()
-    print_summary("gt-sumo", cfg.path, begin_t, end_t, outputs.fleet.summaries,
-                  "distances and speeds in controller units: SUMO metres / --scale")
+    print_summary("gt-sumo", cfg.path, begin_t, end_t, outputs.fleet.summaries, args.scale,
+                  "--scale")
     return 0
 
 

@@ -6,7 +6,11 @@ Every ``gt.controller`` vehicle becomes a simulated QCar 2 running its own 100 H
 ``--pal VEHICLE --realtime``, Quanser's real car through ``pal``). Default: as fast as possible and
 deterministic per seed; ``--realtime`` paces the loop by the wall clock and reports the jitter.
 
-Exit codes: 0 done, 2 bad input (one line on stderr, no traceback).
+``--output``, ``--trace`` and ``--faults`` follow :mod:`gt_plugin.outputs`: an existing file is
+refused unless ``--overwrite``, each is renamed into place when complete, and every ``--output`` row
+records what made it.
+
+Exit codes: 0 done, 2 bad input (one line on stderr, no traceback), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -14,15 +18,18 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+import sys
 from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.cli import (UserError, add_params_and_policy, add_viewer, check_output_path,
-                           fail, fixed_params, split_sumo_args, start_world)
+from gt_plugin.cli import (UserError, add_overwrite, add_params_and_policy, add_viewer,
+                           compile_kernels_if_cold, fail, fixed_params, split_sumo_args,
+                           start_world)
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
-from gt_plugin.outputs import RunOutputs, print_summary
+from gt_plugin.outputs import RunOutputs, SimProgress, print_summary, run_provenance
+from gt_plugin.resultfile import claim, params_provenance, replaced_when_written
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
 from gt_plugin.sumo.config import SumoConfigError, read_config
@@ -57,11 +64,12 @@ def _parser() -> argparse.ArgumentParser:
                     help="drive this vehicle with Quanser's real QCar (needs pal and --realtime)")
     ap.add_argument("--faults", type=Path, help="write every watchdog fault to this CSV")
     ap.add_argument("--output", type=Path,
-                    help="append one row per game car to this CSV (the columns of "
-                         "gt_plugin.run --output)")
+                    help="write one row per game car to this CSV, with what made it (the columns "
+                         "of gt_plugin.run --output)")
     ap.add_argument("--trace", type=Path,
                     help="write one row per game car per decision to this CSV (the columns of "
                          "gt_plugin.run --trace)")
+    add_overwrite(ap, "--output, --trace and --faults")
     add_params_and_policy(ap)
     add_viewer(ap)
     return ap
@@ -75,6 +83,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         run = _run(args, extra)
     except (UserError, SumoConfigError, SpecError, PathError, QCarUnavailableError) as exc:
         return fail(exc)
+    except KeyboardInterrupt:
+        return 130
     _print(run, args.realtime)
     return 0
 
@@ -98,9 +108,14 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
     if args.pal and not args.realtime:
         raise UserError("--pal drives a real car: it needs --realtime")
     params = _params(args)
-    check_output_path(args.faults, "--faults")
-    check_output_path(args.output, "--output")
-    check_output_path(args.trace, "--trace")
+    outs = [(f, p) for f, p in (("--faults", args.faults), ("--output", args.output),
+                                ("--trace", args.trace)) if p is not None]
+    for flag, path in outs:
+        claim(path, flag, args.overwrite)
+    for k, (flag, path) in enumerate(outs):
+        for other, p in outs[k + 1:]:
+            if path.resolve() == p.resolve():
+                raise UserError(f"{flag} and {other} name the same file, {path}")
     base = fixed_params(args.params, "the hil stage's QCars")
     cfg = read_config(args.config if args.config is not None else shipped_demo())
     scan_route_files(cfg.route_files, base)
@@ -113,22 +128,33 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
 
     sumo_args = ["--collision.check-junctions", "true", "--seed", str(args.seed)]
     world = start_world(cfg.path, sumo_args + extra, args.traci, args.gui)
-    outputs = RunOutputs(cfg.path, args.output, args.trace)
+    scale = params.scale.sumo_m_per_qcar_m
+    outputs = RunOutputs(cfg.path, args.output, args.trace, run_provenance(
+        "hil", args.policy, *params_provenance(args.params), scale, args.seed, extra, end_s=args.end,
+        noise=args.noise, latency_ms=params.link.latency_s * 1000.0, jitter_ms=args.jitter_ms,
+        realtime=args.realtime))
+    keep = True
     try:
         begin = world.time_s()
         end = args.end if args.end is not None else world.end_time_s()
         if not (end and end > 0):
             raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
+        compile_kernels_if_cold(base)
+        progress = SimProgress(begin, end, sys.stderr, "hil")
         run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car,
-                      listeners=outputs.listeners, base=base, policy=args.policy)
+                      listeners=[*outputs.listeners, progress], base=base, policy=args.policy)
         end_t = world.time_s()
+    except BaseException as exc:
+        keep = isinstance(exc, Exception)  # bad input: finished rows kept; interrupted: not
+        raise
     finally:
-        outputs.close()
+        outputs.close(keep)
         world.close()
-    print_summary("hil", cfg.path, begin, end_t, outputs.fleet.summaries,
-                  "distances and speeds in QCar units: SUMO metres / 10")
+    print_summary("hil", cfg.path, begin, end_t, outputs.fleet.summaries, scale,
+                  "QCar metres, the QCar's scale")
     if args.faults:
-        with open(args.faults, "w", newline="", encoding="utf-8") as f:
+        with replaced_when_written(args.faults) as tmp, \
+                open(tmp, "w", newline="", encoding="utf-8") as f:
             w = csv.writer(f)
             w.writerow(("time_s", "vehicle", "kind", "acted", "detail"))
             for car in run.cars:

@@ -15,10 +15,11 @@ import math
 from pathlib import Path
 from typing import Sequence
 
-from gt_plugin.cli import UserError, check_output_path, fail
+from gt_plugin.cli import UserError, add_overwrite, fail
 from gt_plugin.control import POLICY_NAMES
 from gt_plugin.data import ShippedDataError, scenario_path
 from gt_plugin.measure.trace import write_trace
+from gt_plugin.resultfile import claim
 from gt_plugin.scenario import ScenarioError, load_cases
 
 __all__ = ["main"]
@@ -38,7 +39,10 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--host", default="localhost", help="where QLabs runs (default localhost)")
     ap.add_argument("--origin", default="0,0", metavar="X,Y",
                     help="the conflict point in the QLabs world [QCar metres] (default 0,0)")
-    ap.add_argument("--trace", type=Path, help="write the per-tick trace to this CSV")
+    ap.add_argument("--trace", type=Path,
+                    help="write the per-tick trace to this CSV (an existing one is refused "
+                         "unless --overwrite)")
+    add_overwrite(ap, "--trace")
     return ap
 
 
@@ -59,7 +63,7 @@ def _run(args: argparse.Namespace) -> int:
     from gt_plugin.stages.qlabs import QLabsStage
     from hil_bridge.qlabs import require_quanser
 
-    check_output_path(args.trace, "--trace")
+    claim(args.trace, "--trace", args.overwrite)
     try:
         origin = tuple(float(v) for v in args.origin.split(","))
     except ValueError:

@@ -8,7 +8,14 @@ model): collisions (unique pairs, by SUMO's type, and how many involve a game ve
 mean trip duration and time loss (SUMO's tripinfo), vehicles that stood still through the last
 60 s (gridlock), the longest standstill of a game vehicle in a game, decision time and wall time.
 
-Exit codes: 0 done, 1 a run failed (its row has ``error``), 2 bad input (one line, no traceback).
+Every row also carries what made the file (``TRAFFIC_PROVENANCE``: the configuration, the
+parameters' digest, the shares, seeds, span, scale, SUMO's options, the version). ``--output FILE``
+is written as ``FILE.partial`` and renamed when every run is in; an existing ``FILE`` is refused
+unless ``--overwrite``. Every path a run carries is absolute, so workers in another folder (or on
+another machine with the files at the same paths) find the same files.
+
+Exit codes: 0 done, 1 a run failed (its row has ``error``), 2 bad input (one line, no traceback),
+130 interrupted (the rows so far in ``FILE.partial``).
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import shlex
 import sys
 import tempfile
 import time
@@ -24,23 +32,28 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Sequence
 
-from gt_plugin.cli import UserError, check_output_path, fail, split_sumo_args
+from gt_plugin.cli import (UserError, absolute_sumo_args, add_overwrite, compile_kernels_if_cold,
+                           fail, split_sumo_args)
 from gt_plugin.control import GAME_CONTROLLER_NAMES, POLICY_NAMES, ROLE_NAMES, controller_kind
-from gt_plugin.jobs import Row
+from gt_plugin.jobs import Progress, Row
 from gt_plugin.jobs import error_row as jobs_error_row
 from gt_plugin.jobs import fmt, run_table
+from gt_plugin.measure.trace import TRAFFIC_PROVENANCE
 from gt_plugin.measure.traffic import TrafficMeasure
 from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
+from gt_plugin.resultfile import PartialFile, Provenance, claim, params_provenance, version
 from gt_plugin.specs import ShareAssignment, SpecError, selected
 from gt_plugin.sumo.config import SumoConfigError, read_config
 
-__all__ = ["TRAFFIC_COLUMNS", "TrafficTask", "selected", "run_task", "main"]
+__all__ = ["TRAFFIC_COLUMNS", "TRAFFIC_FILE_COLUMNS", "TrafficTask", "selected", "run_task",
+           "main"]
 
 TRAFFIC_COLUMNS = ("network", "share", "seed", "model", "controller", "role", "policy", "params",
                    "sim_s", "departed", "arrived", "mean_duration_s", "mean_time_loss_s",
                    "collisions", "collisions_junction", "collisions_lane", "collisions_game",
                    "standing_last_60s", "game_vehicles", "max_game_standstill_s",
                    "decision_us_per_vehicle_step", "wall_s", "error")
+TRAFFIC_FILE_COLUMNS = TRAFFIC_COLUMNS + TRAFFIC_PROVENANCE  # a traffic file's header
 
 
 @dataclass(frozen=True)
@@ -179,7 +192,11 @@ def _parser() -> argparse.ArgumentParser:
                     help="local worker processes (default: the number of cores)")
     ap.add_argument("--scheduler", metavar="ADDRESS",
                     help="run on a running Dask distributed scheduler instead")
-    ap.add_argument("--output", type=Path, help="results CSV (default: standard output)")
+    ap.add_argument("--output", type=Path,
+                    help="results CSV (default: standard output), written as OUTPUT.partial and "
+                         "renamed when every run is in; an existing one is refused unless "
+                         "--overwrite")
+    add_overwrite(ap, "--output")
     return ap
 
 
@@ -191,6 +208,8 @@ def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = No
         return _main(args, extra, progress_stream or sys.stderr)
     except (UserError, SumoConfigError, SpecError, ParamSetError) as exc:
         return fail(exc)
+    except KeyboardInterrupt:
+        return 130
 
 
 def _shares(text: str) -> list[float]:
@@ -215,30 +234,88 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
         raise UserError(f"--duration {args.duration}: must be a finite number > 0")
     if not (math.isfinite(args.scale) and args.scale > 0):
         raise UserError(f"--scale {args.scale}: must be a finite number > 0")
-    check_output_path(args.output, "--output")
-    load_params(args.params)
+    if args.overwrite and not args.output:
+        raise UserError("--overwrite needs --output")
+    claim(args.output, "--output", args.overwrite)
+    pset = load_params(args.params)
     cfg = read_config(args.config)
+    # every path a task carries is absolute: a worker may run in another folder
+    params, params_sha = params_provenance(args.params)
+    sumo_args = tuple(absolute_sumo_args(extra))
+    config = os.path.abspath(cfg.path)  # as named (a symlink keeps its name: the network column)
     tasks: list[TrafficTask] = []
     for seed in range(args.seeds):
-        common = dict(config=str(cfg.path), seed=seed, duration_s=args.duration,
+        common = dict(config=config, seed=seed, duration_s=args.duration,
                       controller=args.controller, role=args.role, policy=args.policy,
-                      params=args.params, scale=args.scale, extra=tuple(extra))
+                      params=params, scale=args.scale, extra=sumo_args)
         tasks.append(TrafficTask(share=None, **common))  # type: ignore[arg-type]
         tasks += [TrafficTask(share=s, **common) for s in shares]  # type: ignore[arg-type]
-    out: IO[str] = open(args.output, "w", newline="", encoding="utf-8") if args.output \
-        else sys.stdout
+    prov = Provenance((
+        ("config", config, "the configuration"),
+        ("params_sha256", params_sha, "the parameter set's values"),
+        ("shares", ",".join(_fmt(v) for v in shares), "--share"),
+        ("seeds", str(args.seeds), "--seeds"),
+        ("duration_s", _fmt(args.duration), "--duration"),
+        ("scale", _fmt(args.scale), "--scale"),
+        ("sumo_args", shlex.join(sumo_args), "SUMO's options"),
+        ("version", version(), "gt-sumo"),
+    ))
+    if not args.scheduler:  # one compile here, not one in every local worker
+        compile_kernels_if_cold(pset.base, stream)
+    progress = Progress(len(tasks), "runs", stream, "traffic")
+    out = PartialFile(args.output) if args.output else None
     try:
-        failed = run_table(run_task, tasks, TRAFFIC_COLUMNS, out, True, error_row, args.workers,
-                           args.scheduler, "runs",
-                           lambda row: f"{row['model']} {row['share']} seed {row['seed']}",
-                           stream)
-    finally:
-        if out is not sys.stdout:
-            out.close()
+        rows = run_table(run_task, tasks, TRAFFIC_FILE_COLUMNS, out.file if out else sys.stdout,
+                         error_row, True, prov.row(), args.workers, args.scheduler, progress,
+                         _label)
+    except BaseException as exc:
+        if out is not None:
+            out.abandon()
+            if isinstance(exc, KeyboardInterrupt):
+                print(f"interrupted: the rows so far are in {out.partial}; {args.output} is "
+                      "as it was", file=sys.stderr)
+        raise
+    if out is not None:
+        out.commit()
+    _print_summary(rows, Path(config).stem, args.output, sys.stdout if out else sys.stderr)
+    failed = sum(bool(r["error"]) for r in rows)
     if failed:
         print(f"{failed} run(s) failed (see the error column)", file=sys.stderr)
         return 1
     return 0
+
+
+def _label(row: Row) -> str:
+    model = "sumo" if row["model"] == "sumo" else f"game {row['share']}"
+    return f"{model} seed {row['seed']}"
+
+
+def _print_summary(rows: list[Row], network: str, output: Path | None, stream: IO[str]) -> None:
+    """A short table of the runs: each model and share, its figures averaged over the seeds."""
+    where = f"in {output}" if output else "on standard output"
+    failed = sum(bool(r["error"]) for r in rows)
+    seeds = len({r["seed"] for r in rows})
+    print(f"traffic: {len(rows)} run(s) of {network}, {seeds} seed(s), {where} ({failed} failed)",
+          file=stream)
+    cols = (("collisions_game", "game_coll", 9, 1), ("collisions", "all_coll", 8, 1),
+            ("arrived", "arrived", 7, 0), ("mean_duration_s", "trip_s", 7, 1),
+            ("mean_time_loss_s", "loss_s", 7, 1), ("standing_last_60s", "standing", 8, 1),
+            ("max_game_standstill_s", "stand_s", 7, 1), ("wall_s", "wall_s", 7, 1))
+    print(f"  {'model':6s} {'share':>5s} {'runs':>4s} "
+          + " ".join(f"{h:>{w}s}" for _, h, w, _ in cols), file=stream)
+    for key in dict.fromkeys((r["model"], r["share"]) for r in rows):
+        mine = [r for r in rows if (r["model"], r["share"]) == key]
+        ok = [r for r in mine if not r["error"]]
+        cells = []
+        for col, _, w, digits in cols:
+            vals = [float(r[col]) for r in ok if r[col] not in ("", "nan")]
+            cells.append(f"{sum(vals) / len(vals):{w}.{digits}f}" if vals else f"{'-':>{w}s}")
+        fails = f"  ({len(mine) - len(ok)} failed)" if len(ok) < len(mine) else ""
+        print(f"  {key[0]:6s} {key[1] or '-':>5s} {len(mine):4d} " + " ".join(cells) + fails,
+              file=stream)
+    print("  (means over the seeds; game_coll: collisions with a game vehicle; standing: "
+          "vehicles standing through the last 60 s; stand_s: a game vehicle's longest standstill "
+          "in a game)", file=stream)
 
 
 if __name__ == "__main__":

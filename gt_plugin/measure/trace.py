@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Iterable
 
-__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "SUMMARY_COLUMNS", "TraceRow", "fmt",
-           "TraceWriter", "write_trace"]
+__all__ = ["TRACE_COLUMNS", "RESULT_COLUMNS", "BATCH_PROVENANCE", "SUMMARY_COLUMNS",
+           "RUN_PROVENANCE", "TRAFFIC_PROVENANCE", "TraceRow", "fmt", "TraceWriter",
+           "write_trace"]
 
 
 def fmt(x: object, digits: int = 10) -> str:
@@ -49,11 +50,29 @@ RESULT_COLUMNS = ("scenario", "stage", "policy", "trial", "seed", "ego_controlle
                   "decision_mean_us", "decision_p95_us", "decision_wcet_us", "collision",
                   "outcome", "expected_outcome", "matches_paper", "ego_clear_time_s",
                   "obstacle_clear_time_s", "error")
+# What made a batch's file, the same on every row after the columns above (docs/batch.md): the
+# matrix (its file's stem and a digest of its bytes), the base parameters (name or file, digest of
+# their values), the hil stage's noise factor and latency (empty on other stages), the batch's
+# --seed, --trials, --only and --no-timing, and the version of gt-sumo. --resume checks them.
+BATCH_PROVENANCE = ("matrix", "matrix_sha256", "params", "params_sha256", "noise", "latency_ms",
+                    "batch_seed", "trials", "only", "no_timing", "version")
 
 # One row per game vehicle of a run (gt_plugin.run --output); units are the controller's.
 SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
                    "collision", "crossed_first", "clear_time_s", "sim_end_s", "max_standstill_s")
+# What made a run's --output, the same on every row after the columns above (docs/sumo.md): the
+# stage (sumo: gt_plugin.run; hil: hil_bridge.run), the policy of vehicles without gt.policy, the
+# base parameters, the scale, the seed (empty: the configuration's), --share, --end, the hil
+# stage's sensing options (empty for sumo), SUMO's own options and the version of gt-sumo.
+RUN_PROVENANCE = ("stage", "default_policy", "params", "params_sha256", "scale", "seed",
+                  "share", "end_s", "noise", "latency_ms", "jitter_ms", "realtime", "sumo_args",
+                  "version")
+# What made a traffic file, the same on every row after gt_plugin.traffic's own columns: the
+# configuration (its path), the digest of the parameter set, the command's shares and seeds,
+# the simulated span, the scale, SUMO's own options and the version of gt-sumo.
+TRAFFIC_PROVENANCE = ("config", "params_sha256", "shares", "seeds", "duration_s", "scale",
+                      "sumo_args", "version")
 
 
 class TraceWriter:

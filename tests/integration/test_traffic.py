@@ -16,7 +16,7 @@ from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
-from gt_plugin.traffic import TRAFFIC_COLUMNS, TrafficTask, run_task, selected
+from gt_plugin.traffic import TRAFFIC_FILE_COLUMNS, TrafficTask, run_task, selected
 from gt_plugin.sumo.networks import default_dest, fetch_resco, make_random
 from tests.integration.helpers import GAME_TYPE, ROOT, write_case
 
@@ -139,7 +139,7 @@ def test_the_traffic_command_writes_one_row_per_model_and_repeats_itself(nets, t
         assert r.returncode == 0, r.stderr
         with open(out, newline="") as f:
             rows = list(csv.DictReader(f))
-        assert list(rows[0]) == list(TRAFFIC_COLUMNS)
+        assert list(rows[0]) == list(TRAFFIC_FILE_COLUMNS)
         outs.append([{k: v for k, v in row.items() if k not in WALL} for row in rows])
     assert [r["model"] for r in outs[0]] == ["sumo", "game"]
     assert outs[0] == outs[1]  # same seed, same rows, but for the wall-clock columns

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS
+from gt_plugin.measure.trace import TRACE_COLUMNS
+from gt_plugin.outputs import RUN_FILE_COLUMNS
 from tests.integration.helpers import ROOT, SHIPPED_NET, game_vehicle, write_case
 
 TIMING = {"decision_us", "decision_mean_us", "decision_p95_us", "decision_max_us"}
@@ -38,7 +39,7 @@ def test_traci_gives_the_same_rows_as_libsumo(tmp_path, module):
         assert r.returncode == 0, r.stderr
         got[how] = (_rows(out), _rows(trace))
     (head, out_rows), (trace_head, trace_rows) = got["libsumo"]
-    assert head == list(SUMMARY_COLUMNS) and trace_head == list(TRACE_COLUMNS)
+    assert head == list(RUN_FILE_COLUMNS) and trace_head == list(TRACE_COLUMNS)
     assert len(out_rows) == 2 and len(trace_rows) > 100
     assert got["traci"] == got["libsumo"]
 

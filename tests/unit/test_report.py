@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 from analysis.report import main as report
@@ -65,3 +66,49 @@ def test_each_policy_is_a_stage_of_its_own_and_animations_show_the_cars(tmp_path
         assert im.n_frames >= 10
     for link in [ln.split("(")[1].rstrip(")") for ln in md.splitlines() if ln.startswith("![")]:
         assert (out / link).exists()  # every figure tables.md shows is there
+
+
+def test_a_file_that_names_its_matrix_is_compared_with_that_matrixs_table(tmp_path):
+    """--only 1A,2A of the hardware matrix holds no hardware-only case and no hil rows; its
+    matrix column still says Table II."""
+    hw = tmp_path / "hw.csv"
+    assert batch(["paper_hardware", "--stage", "ideal", "--only", "1A,2A", "--workers", "1",
+                  "--output", str(hw)]) == 0
+    out = tmp_path / "report"
+    assert report([str(hw), "--out", str(out)]) == 0
+    md = (out / "tables.md").read_text()
+    assert "### Table II, ideal stage" in md and "### Table I," not in md
+
+
+def test_what_the_report_would_replace_is_refused_unless_asked(tmp_path, capsys):
+    sim = tmp_path / "sim.csv"
+    traces = tmp_path / "traces"
+    assert batch(["paper_simulation", "--stage", "ideal", "--only", "1A", "--workers", "1",
+                  "--output", str(sim), "--traces", str(traces)]) == 0
+    out = tmp_path / "a" / "b" / "report"  # made, parents and all
+    assert report([str(sim), "--out", str(out), "--traces", str(traces)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert sorted(before) == ["tableI_ideal_1A.png", "tables.md"]
+    capsys.readouterr()
+    assert report([str(sim), "--out", str(out), "--traces", str(traces)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "tables.md" in err and "--overwrite" in err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert report([str(sim), "--out", str(out), "--traces", str(traces), "--overwrite"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(before)  # no temporary left
+
+
+def test_drawing_says_how_far_it_is(tmp_path):
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    sim, traces = tmp_path / "sim.csv", tmp_path / "traces"
+    assert batch(["paper_simulation", "--stage", "ideal", "--only", "1A,2A", "--workers", "1",
+                  "--output", str(sim), "--traces", str(traces)]) == 0
+    tty = Tty()
+    assert report([str(sim), "--out", str(tmp_path / "r"), "--traces", str(traces),
+                   "--animate"], progress_stream=tty) == 0
+    text = tty.getvalue()
+    assert "2/2 figures" in text and "2/2 animations" in text
+    assert "last done: tableI_ideal_2A.gif" in text
