@@ -349,9 +349,7 @@ def animate_cases(df: pd.DataFrame, trace_dirs: Sequence[Path], out: Path,
     return written
 
 
-def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for a file that is not a results file, an output
-    folder that cannot be written, or files it would replace without --overwrite)."""
+def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="python -m analysis.report",
         description="Tables (tables.md) and figures from batch result files, beside the paper's "
@@ -369,7 +367,13 @@ def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = No
     ap.add_argument("--figures", metavar="IDS",
                     help="comma-separated case ids to draw (default: every case with a trace)")
     add_overwrite(ap, "tables.md and the figures in --out")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv: Sequence[str] | None = None, progress_stream: IO[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for a file that is not a results file, an output
+    folder that cannot be written, or files it would replace without --overwrite)."""
+    args = _parser().parse_args(argv)
     stream = progress_stream or sys.stderr
     try:
         check_output_path(args.out, "--out", folder=True, parents=True)

@@ -150,6 +150,7 @@ class Progress:
         self.t0 = clock()
         self._shown_at = self.t0
         self._drawn = False
+        self._drawn_done = -1.0
 
     def advance(self, last: str = "", by: float = 1.0) -> None:
         """``by`` more is done; ``last`` names what just finished."""
@@ -164,13 +165,16 @@ class Progress:
         finished = self.total is not None and done >= self.total
         if self.tty:
             if finished or now - self._shown_at >= self.REDRAW_S or not self._drawn:
-                self.stream.write("\r" + self._line(now, bar=True) + " ")
-                self.stream.flush()
-                self._shown_at, self._drawn = now, True
+                self._draw(now)
         elif now - self._shown_at >= self.every_s and not finished:
             self.stream.write(f"{self.name}: {self._line(now, bar=False)}\n")
             self.stream.flush()
             self._shown_at = now
+
+    def _draw(self, now: float) -> None:
+        self.stream.write("\r" + self._line(now, bar=True) + " ")
+        self.stream.flush()
+        self._shown_at, self._drawn, self._drawn_done = now, True, self.done
 
     def _line(self, now: float, bar: bool) -> str:
         el = now - self.t0
@@ -188,8 +192,10 @@ class Progress:
         return ", ".join(parts)
 
     def close(self) -> None:
-        """End the terminal line."""
+        """End the terminal line, showing where the job ended."""
         if self.tty and self._drawn:
+            if self._drawn_done != self.done:
+                self._draw(self.clock())
             self.stream.write("\n")
             self.stream.flush()
             self._drawn = False

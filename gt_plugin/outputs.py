@@ -116,6 +116,7 @@ class SimProgress:
         return True
 
     def cleanup(self, time_s: float) -> None:
+        self.progress.reach(round(time_s - self.begin_s, 1))
         self.progress.close()
 
 

@@ -26,6 +26,16 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "slow: a long comparison, run with --slow")
 
 
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Compile the decision kernels once, before any test: on a cold cache (a fresh clone) each
+    command's first run would add its one-line compile notice to stderr, which the tests of
+    one-line errors count. The notice itself is tested on an install of its own
+    (tests/integration/test_install.py)."""
+    from gt_plugin.game import GameParams, warm_up
+
+    warm_up(GameParams())
+
+
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     if config.getoption("--slow"):
         return

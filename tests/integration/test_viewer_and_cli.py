@@ -91,10 +91,14 @@ def test_the_users_error_log_is_honoured(tmp_path):
 
 
 @pytest.mark.parametrize("module", ["gt_plugin.batch", "analysis.report", "hil_bridge.run",
-                                    "gt_plugin.run", "gt_plugin.traffic"])
+                                    "gt_plugin.run", "gt_plugin.traffic", "gt_plugin.networks",
+                                    "gt_plugin.run_qlabs"])
 def test_every_argument_has_help_and_no_raw_markup(module):
     h = _cli(module, "--help").stdout
     assert "``" not in h
+    assert h.startswith(f"usage: python -m {module} ")  # its own name, not a script's
+    description = h.split("\n\n")[1]
+    assert description.rstrip().endswith("."), description  # whole, not cut mid-sentence
     opts = [ln for ln in h.splitlines() if ln.startswith("  -")]
     assert opts
     for ln in opts:  # an option line with nothing after its name has its help on the next line
