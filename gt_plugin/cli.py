@@ -141,11 +141,14 @@ def kernels_cold() -> bool:
             if not isinstance(f, CPUDispatcher) or id(f) in seen:
                 continue
             seen.add(id(f))
+            cache_file = getattr(getattr(f, "_cache", None), "_cache_file", None)
+            if cache_file is None:  # not cached on disk (cache=False): nothing to look at
+                continue
             try:
                 # numba's own reader: empty when the index is missing, stale or another version's
-                if not f._cache._cache_file._load_index():  # type: ignore[attr-defined]
+                if not cache_file._load_index():
                     return True
-            except Exception:  # a numba without this layout: say nothing rather than guess
+            except Exception:  # a numba whose cache reads otherwise: say nothing, not guess
                 return False
     return False
 

@@ -14,7 +14,7 @@ import csv
 import sys
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from typing import IO, Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
+from typing import IO, Any, Callable, Iterable, Iterator, Mapping, Sequence, TypeVar
 
 from gt_plugin.cli import UserError
 from gt_plugin.measure.trace import fmt
@@ -78,7 +78,7 @@ def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
     return _dask_results(client, fn, tasks, on_error)
 
 
-def _dask_results(client, fn: Callable[[T], Row], tasks: Sequence[T],  # type: ignore[no-untyped-def]
+def _dask_results(client: Any, fn: Callable[[T], Row], tasks: Sequence[T],
                   on_error: Callable[[T, BaseException], Row]) -> Iterator[tuple[int, Row]]:
     from distributed import as_completed as dask_completed
 

@@ -128,17 +128,18 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
 
     sumo_args = ["--collision.check-junctions", "true", "--seed", str(args.seed)]
     world = start_world(cfg.path, sumo_args + extra, args.traci, args.gui)
+    begin = world.time_s()
+    end = args.end if args.end is not None else world.end_time_s()
+    if not (end and end > 0):
+        world.close()
+        raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
     scale = params.scale.sumo_m_per_qcar_m
     outputs = RunOutputs(cfg.path, args.output, args.trace, run_provenance(
-        "hil", args.policy, *params_provenance(args.params), scale, args.seed, extra, end_s=args.end,
-        noise=args.noise, latency_ms=params.link.latency_s * 1000.0, jitter_ms=args.jitter_ms,
-        realtime=args.realtime))
+        "hil", args.policy, *params_provenance(args.params), scale, args.seed, extra,
+        end_s=args.end, noise=args.noise, latency_ms=params.link.latency_s * 1000.0,
+        jitter_ms=args.jitter_ms, realtime=args.realtime))
     keep = True
     try:
-        begin = world.time_s()
-        end = args.end if args.end is not None else world.end_time_s()
-        if not (end and end > 0):
-            raise UserError(f"{cfg.path}: no end time; give --end SECONDS")
         compile_kernels_if_cold(base)
         progress = SimProgress(begin, end, sys.stderr, "hil")
         run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car,

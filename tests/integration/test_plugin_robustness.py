@@ -86,11 +86,15 @@ def test_extra_sumo_options_pass_through(tmp_path):
     assert "5.0 s simulated" in r.stdout
 
 
-def test_output_appends(tmp_path):
+def test_output_is_never_appended_to(tmp_path):
+    """One convention for every output (docs/batch.md): a second run onto the same --output is
+    refused, the file kept; --overwrite replaces it with the new run's rows alone."""
     out = tmp_path / "o.csv"
-    for _ in range(2):
-        assert run_cli(SHIPPED_CFG, "--end", "3", output=out).code == 0
-    rows = by_vehicle(run_cli(SHIPPED_CFG, "--end", "3", output=out).rows)
+    assert run_cli(SHIPPED_CFG, "--end", "3", output=out).code == 0
+    first = out.read_text()
+    again = run_cli(SHIPPED_CFG, "--end", "3", output=out)
+    assert again.code == 2 and "--overwrite" in again.stderr and out.read_text() == first
+    rows = by_vehicle(run_cli(SHIPPED_CFG, "--end", "3", "--overwrite", output=out).rows)
     lines = out.read_text().splitlines()
-    assert len(lines) == 1 + 3 * 2 and lines[0].startswith("config,vehicle,controller")
+    assert len(lines) == 1 + 2 and lines[0].startswith("config,vehicle,controller")
     assert set(rows) == {"gt_leader", "gt_follower"}

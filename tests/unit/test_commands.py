@@ -58,7 +58,8 @@ def test_sumo_file_options_are_made_absolute_and_nothing_else(tmp_path, monkeypa
                               "--error-log=e.txt", "--output-prefix", "run1_", "--no-step-log",
                               "true", "--route-files", "/abs/r.xml", "--step-length", "0.1"])
     assert got == ["--fcd-output", str(tmp_path / "fcd.xml"), "--seed", "3", "-a",
-                   f"{tmp_path / 'a.xml'},{tmp_path / 'b.xml'}", f"--error-log={tmp_path / 'e.txt'}",
+                   f"{tmp_path / 'a.xml'},{tmp_path / 'b.xml'}",
+                   f"--error-log={tmp_path / 'e.txt'}",
                    "--output-prefix", "run1_", "--no-step-log", "true", "--route-files",
                    "/abs/r.xml", "--step-length", "0.1"]
 
