@@ -121,14 +121,16 @@ class SimProgress:
 
 
 def print_summary(tool: str, config: Path, begin_s: float, end_s: float,
-                  rows: list[VehicleSummary], scale: float, scale_source: str) -> None:
+                  rows: list[VehicleSummary], scale: float, scale_source: str,
+                  none_hint: str = "") -> None:
     """The run's summary on stdout. Distances and speeds are shown in SUMO's metres (the world's,
     what sumo-gui and SUMO's own outputs show); ``--output`` holds the controller's units, SUMO's
-    over ``scale``, whose source ``scale_source`` names (``--scale``, ``the QCar's``)."""
+    over ``scale``, whose source ``scale_source`` names (``--scale``, ``the QCar's``);
+    ``none_hint`` follows the line that says no vehicle was game-controlled."""
     print(f"{tool}: {config}: {end_s - begin_s:.1f} s simulated (t = {begin_s:.1f} to "
           f"{end_s:.1f} s), {len(rows)} game-controlled vehicle(s)")
     if not rows:
-        print("  no vehicle carries gt.controller: nothing was game-controlled")
+        print(f"  no vehicle carries gt.controller: nothing was game-controlled{none_hint}")
         return
     head = (f"  {'vehicle':14s} {'controller':11s} {'role':8s} {'min_dist_m':>10s} "
             f"{'avg_mps':>8s} {'decisions':>9s} {'p95_us':>7s} {'collision':>9s} "

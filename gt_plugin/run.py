@@ -135,7 +135,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
             outputs.close(keep)
         world.close()
     print_summary("gt-sumo", cfg.path, begin_t, end_t, outputs.fleet.summaries, args.scale,
-                  "--scale")
+                  "--scale", "" if assign else " (--share S makes a share of the configuration's "
+                  "vehicles game vehicles)")
     return 0
 
 

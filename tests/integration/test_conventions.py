@@ -203,3 +203,13 @@ def test_the_kernel_notice_is_read_from_numbas_cache(tmp_path):
                            " warm_up(GameParams()); " + code], capture_output=True, text=True,
                           cwd=ROOT, timeout=300)
     assert warm.stdout.strip() == "False", warm.stderr
+
+
+def test_a_run_without_game_vehicles_says_how_to_have_some(tmp_path):
+    plain = '<vehicle id="p" depart="0"><route edges="W2C C2E"/></vehicle>'
+    cfg = write_case(tmp_path, SHIPPED_NET, [plain], end=3.0)
+    r = _cli("gt_plugin.run", str(cfg))
+    assert r.returncode == 0, r.stderr
+    assert "0 game-controlled vehicle(s)" in r.stdout and "--share S" in r.stdout
+    r = _cli("gt_plugin.run", str(cfg), "--share", "1")
+    assert "1 game-controlled vehicle(s)" in r.stdout and "--share S" not in r.stdout
