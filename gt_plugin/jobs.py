@@ -73,7 +73,7 @@ def run_dask(fn: Callable[[T], Row], tasks: Sequence[T], address: str,
         raise UserError("--scheduler needs Dask: pip install 'gt-sumo[dask]'") from None
     try:
         client = Client(address, timeout="10s")
-    except OSError as exc:
+    except (OSError, ValueError) as exc:  # unreachable; an address Dask cannot read
         raise UserError(f"--scheduler {address}: cannot connect: {exc}") from None
     return _dask_results(client, fn, tasks, on_error)
 

@@ -179,17 +179,24 @@ def test_a_run_shows_how_far_it_is_on_a_terminal(monkeypatch, capsys):
     assert "4.0 s simulated" in capsys.readouterr().out
 
 
-def test_the_console_command_runs_each_task():
+def test_the_console_command_runs_each_task(capsys):
+    from gt_plugin.commands import main as gt_sumo
+
     r = _cli("gt_plugin")
     assert r.returncode == 2 and "usage: gt-sumo TASK" in r.stdout
     for task in ("run", "batch", "traffic", "hil", "qlabs", "report", "networks"):
-        h = _cli("gt_plugin", task, "--help")
-        assert h.returncode == 0 and h.stdout.startswith("usage: python -m "), (task, h.stderr)
-    r = _cli("gt_plugin", "bogus")
-    assert r.returncode == 2 and "no task 'bogus'" in r.stderr
-    same = [_cli(*cmd, "paper_simulation", "--stage", "ideal", "--only", "1A", "--workers", "1",
-                 "--no-timing").stdout for cmd in (("gt_plugin", "batch"), ("gt_plugin.batch",))]
-    assert same[0] == same[1] and same[0].startswith("scenario,stage,")
+        with pytest.raises(SystemExit) as done:
+            gt_sumo([task, "--help"])
+        assert done.value.code == 0 and capsys.readouterr().out.startswith("usage: python -m ")
+    assert gt_sumo(["bogus"]) == 2 and "no task 'bogus'" in capsys.readouterr().err
+    args = ["paper_simulation", "--stage", "ideal", "--only", "1A", "--workers", "1",
+            "--no-timing"]
+    assert gt_sumo(["batch", *args]) == 0
+    via_task = capsys.readouterr().out
+    from gt_plugin.batch import main as batch
+
+    assert batch(args) == 0
+    assert capsys.readouterr().out == via_task and via_task.startswith("scenario,stage,")
 
 
 def test_the_kernel_notice_is_read_from_numbas_cache(tmp_path):

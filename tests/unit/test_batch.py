@@ -282,7 +282,9 @@ def test_dask_cluster_gives_the_same_rows_as_local_workers(tmp_path):
 def test_an_unreachable_scheduler_leaves_no_file(tmp_path, capsys):
     pytest.importorskip("distributed")
     out = tmp_path / "r.csv"
+    # an address Dask refuses at once (an unreachable one fails the same way, after 10 s)
     assert main([str(SIM), "--stage", "ideal", "--only", "1A", "--scheduler",
-                 "tcp://127.0.0.1:9", "--output", str(out)]) == 2
-    assert "--scheduler tcp://127.0.0.1:9: cannot connect" in capsys.readouterr().err
+                 "nope://127.0.0.1:9", "--output", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler nope://127.0.0.1:9: cannot connect" in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []

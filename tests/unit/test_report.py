@@ -104,11 +104,11 @@ def test_drawing_says_how_far_it_is(tmp_path):
             return True
 
     sim, traces = tmp_path / "sim.csv", tmp_path / "traces"
-    assert batch(["paper_simulation", "--stage", "ideal", "--only", "1A,2A", "--workers", "1",
+    assert batch(["paper_simulation", "--stage", "ideal", "--only", "1A,4D", "--workers", "1",
                   "--output", str(sim), "--traces", str(traces)]) == 0
     tty = Tty()
     assert report([str(sim), "--out", str(tmp_path / "r"), "--traces", str(traces),
-                   "--animate"], progress_stream=tty) == 0
+                   "--animate", "--figures", "1A"], progress_stream=tty) == 0
     text = tty.getvalue()
-    assert "2/2 figures" in text and "2/2 animations" in text
-    assert "last done: tableI_ideal_2A.gif" in text
+    assert "1/1 figures" in text and "1/1 animations" in text  # --figures: 1A's alone
+    assert "last done: tableI_ideal_1A.gif" in text
