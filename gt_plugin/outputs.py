@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import shlex
+import sys
 from pathlib import Path
 from typing import IO, Sequence
 
@@ -21,9 +22,10 @@ from gt_plugin.jobs import Progress
 from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
 from gt_plugin.measure.listener import StepListener, StepSnapshot
 from gt_plugin.measure.trace import RUN_PROVENANCE, SUMMARY_COLUMNS, TraceWriter, fmt
-from gt_plugin.resultfile import PartialFile, version
+from gt_plugin.resultfile import PartialFile, partial_path, version
 
-__all__ = ["RUN_FILE_COLUMNS", "RunOutputs", "SimProgress", "run_provenance", "print_summary"]
+__all__ = ["RUN_FILE_COLUMNS", "RunOutputs", "SimProgress", "run_provenance", "print_summary",
+           "say_interrupted"]
 
 RUN_FILE_COLUMNS = SUMMARY_COLUMNS + RUN_PROVENANCE  # the header of --output
 
@@ -98,6 +100,14 @@ class RunOutputs:
         for f in self._files:
             f.commit() if keep else f.abandon()
         self._files.clear()
+
+
+def say_interrupted(*outputs: Path | None) -> None:
+    """Say on stderr where an interrupted run's rows are (its outputs were never put in place)."""
+    partial = [str(partial_path(p)) for p in outputs if p is not None and partial_path(p).exists()]
+    if partial:
+        print(f"interrupted: the rows so far are in {', '.join(partial)}; the files they were "
+              "to replace are as they were", file=sys.stderr)
 
 
 class SimProgress:

@@ -21,7 +21,8 @@ from gt_plugin.cli import (UserError, add_overwrite, add_params_and_policy, add_
 from gt_plugin.control import GAME_CONTROLLER_NAMES, ROLE_NAMES, controller_kind
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
-from gt_plugin.outputs import RunOutputs, SimProgress, print_summary, run_provenance
+from gt_plugin.outputs import (RunOutputs, SimProgress, print_summary, run_provenance,
+                               say_interrupted)
 from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.resultfile import claim, params_provenance
 from gt_plugin.specs import ShareAssignment, SpecError, scan_route_files
@@ -78,6 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UserError as exc:
         return fail(exc)
     except KeyboardInterrupt:
+        say_interrupted(args.output, args.trace)
         return 130
 
 

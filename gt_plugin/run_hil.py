@@ -28,7 +28,8 @@ from gt_plugin.cli import (UserError, add_overwrite, add_params_and_policy, add_
                            start_world)
 from gt_plugin.data import shipped_demo
 from gt_plugin.geometry import PathError
-from gt_plugin.outputs import RunOutputs, SimProgress, print_summary, run_provenance
+from gt_plugin.outputs import (RunOutputs, SimProgress, print_summary, run_provenance,
+                               say_interrupted)
 from gt_plugin.resultfile import claim, params_provenance, replaced_when_written
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
@@ -84,6 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UserError, SumoConfigError, SpecError, PathError, QCarUnavailableError) as exc:
         return fail(exc)
     except KeyboardInterrupt:
+        say_interrupted(args.output, args.trace)
         return 130
     _print(run, args.realtime)
     return 0

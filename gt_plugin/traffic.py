@@ -8,8 +8,8 @@ model): collisions (unique pairs, by SUMO's type, and how many involve a game ve
 mean trip duration and time loss (SUMO's tripinfo), vehicles that stood still through the last
 60 s (gridlock), the longest standstill of a game vehicle in a game, decision time and wall time.
 
-Every row also carries what made the file (``TRAFFIC_PROVENANCE``: the configuration, the
-parameters' digest, the shares, seeds, span, scale, SUMO's options, the version). ``--output FILE``
+Every row also carries what made the file (``TRAFFIC_PROVENANCE``: the configuration's digest,
+the parameters', the shares, seeds, span, scale, SUMO's options, the version). ``--output FILE``
 is written as ``FILE.partial`` and renamed when every run is in; an existing ``FILE`` is refused
 unless ``--overwrite``. Every path a run carries is absolute, so workers in another folder (or on
 another machine with the files at the same paths) find the same files.
@@ -41,7 +41,8 @@ from gt_plugin.jobs import fmt, run_table
 from gt_plugin.measure.trace import TRAFFIC_PROVENANCE
 from gt_plugin.measure.traffic import TrafficMeasure
 from gt_plugin.paramsets import SHIPPED_SETS, ParamSetError, load_params
-from gt_plugin.resultfile import PartialFile, Provenance, claim, params_provenance, version
+from gt_plugin.resultfile import (PartialFile, Provenance, claim, digest, params_provenance,
+                                  version)
 from gt_plugin.specs import ShareAssignment, SpecError, selected
 from gt_plugin.sumo.config import SumoConfigError, read_config
 
@@ -251,7 +252,7 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
         tasks.append(TrafficTask(share=None, **common))  # type: ignore[arg-type]
         tasks += [TrafficTask(share=s, **common) for s in shares]  # type: ignore[arg-type]
     prov = Provenance((
-        ("config", config, "the configuration"),
+        ("config_sha256", digest(Path(config).read_bytes()), "the configuration's contents"),
         ("params_sha256", params_sha, "the parameter set's values"),
         ("shares", ",".join(_fmt(v) for v in shares), "--share"),
         ("seeds", str(args.seeds), "--seeds"),

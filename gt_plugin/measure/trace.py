@@ -68,10 +68,11 @@ SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", 
 RUN_PROVENANCE = ("stage", "default_policy", "params", "params_sha256", "scale", "seed",
                   "share", "end_s", "noise", "latency_ms", "jitter_ms", "realtime", "sumo_args",
                   "version")
-# What made a traffic file, the same on every row after gt_plugin.traffic's own columns: the
-# configuration (its path), the digest of the parameter set, the command's shares and seeds,
-# the simulated span, the scale, SUMO's own options and the version of gt-sumo.
-TRAFFIC_PROVENANCE = ("config", "params_sha256", "shares", "seeds", "duration_s", "scale",
+# What made a traffic file, the same on every row after gt_plugin.traffic's own columns: a
+# digest of the configuration file (the network column names it; a digest, not a path, so the
+# same run gives the same bytes on every machine), the digest of the parameter set, the command's
+# shares and seeds, the simulated span, the scale, SUMO's own options and the version of gt-sumo.
+TRAFFIC_PROVENANCE = ("config_sha256", "params_sha256", "shares", "seeds", "duration_s", "scale",
                       "sumo_args", "version")
 
 

@@ -135,8 +135,11 @@ def test_traffic_output_records_the_command(tmp_path):
     head, rows = _csv(out)
     assert head == list(TRAFFIC_FILE_COLUMNS) and [r["model"] for r in rows] == ["sumo", "game",
                                                                                   "game"]
-    assert {(r["config"], r["shares"], r["seeds"], r["duration_s"], r["scale"])
-            for r in rows} == {(str(cfg), "0.5,1", "1", "4", "1")}
+    import hashlib
+
+    assert {(r["config_sha256"], r["shares"], r["seeds"], r["duration_s"], r["scale"])
+            for r in rows} == {(hashlib.sha256(cfg.read_bytes()).hexdigest()[:16], "0.5,1", "1",
+                                "4", "1")}
     # the summary: one line per model and share
     table = r.stdout.splitlines()
     assert table[0].startswith(f"traffic: 3 run(s) of case, 1 seed(s), in {out}")
@@ -159,7 +162,7 @@ def test_an_interrupted_run_leaves_the_previous_file_as_it_was(tmp_path):
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
-    assert "Traceback" not in err
+    assert "Traceback" not in err and f"interrupted: the rows so far are in {partial}" in err
     assert out.read_text() == "the previous rows\n"
     assert _csv(partial)[0] == list(RUN_FILE_COLUMNS)  # whole rows so far, never in out's place
 

@@ -47,7 +47,6 @@ def test_relative_paths_reach_workers_that_run_in_another_folder(tmp_path, monke
     local, dask = _rows(tmp_path / "local.csv"), _rows(tmp_path / "dask.csv")
     assert [r["error"] for r in dask] == ["", ""]
     assert dask == local  # the same rows as local workers', but for the wall-clock columns
-    assert local[0]["config"] == str(tmp_path / "case.sumocfg")
     assert local[0]["sumo_args"] == f"--additional-files {tmp_path / 'types.add.xml'}"
     assert int(local[1]["departed"]) == 2 and local[1]["game_vehicles"] == "2"
     assert list(elsewhere.iterdir()) == []
