@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from gt_plugin.measure.trace import SUMMARY_COLUMNS, TRACE_COLUMNS
+from gt_plugin.measure.trace import TRACE_COLUMNS
+from gt_plugin.outputs import RUN_FILE_COLUMNS
 from tests.integration.helpers import ROOT, SHIPPED_NET, game_vehicle, write_case
 
 TIMING = {"decision_us", "decision_mean_us", "decision_p95_us", "decision_max_us"}
@@ -38,7 +39,7 @@ def test_traci_gives_the_same_rows_as_libsumo(tmp_path, module):
         assert r.returncode == 0, r.stderr
         got[how] = (_rows(out), _rows(trace))
     (head, out_rows), (trace_head, trace_rows) = got["libsumo"]
-    assert head == list(SUMMARY_COLUMNS) and trace_head == list(TRACE_COLUMNS)
+    assert head == list(RUN_FILE_COLUMNS) and trace_head == list(TRACE_COLUMNS)
     assert len(out_rows) == 2 and len(trace_rows) > 100
     assert got["traci"] == got["libsumo"]
 
@@ -90,10 +91,14 @@ def test_the_users_error_log_is_honoured(tmp_path):
 
 
 @pytest.mark.parametrize("module", ["gt_plugin.batch", "analysis.report", "hil_bridge.run",
-                                    "gt_plugin.run", "gt_plugin.traffic"])
+                                    "gt_plugin.run", "gt_plugin.traffic", "gt_plugin.networks",
+                                    "gt_plugin.run_qlabs"])
 def test_every_argument_has_help_and_no_raw_markup(module):
     h = _cli(module, "--help").stdout
     assert "``" not in h
+    assert h.startswith(f"usage: python -m {module} ")  # its own name, not a script's
+    description = h.split("\n\n")[1]
+    assert description.rstrip().endswith("."), description  # whole, not cut mid-sentence
     opts = [ln for ln in h.splitlines() if ln.startswith("  -")]
     assert opts
     for ln in opts:  # an option line with nothing after its name has its help on the next line
