@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import IO, Sequence
 
 from gt_plugin.jobs import Progress
-from gt_plugin.measure.fleet import FleetRecorder, TraceRecorder, VehicleSummary
+from gt_plugin.measure.fleet import (STALL_DISTANCE_M, STALL_WINDOW_S, FleetRecorder,
+                                     TraceRecorder, VehicleSummary)
 from gt_plugin.measure.listener import StepListener, StepSnapshot
 from gt_plugin.measure.trace import RUN_PROVENANCE, SUMMARY_COLUMNS, TraceWriter, fmt
 from gt_plugin.resultfile import PartialFile, partial_path, version
@@ -144,24 +145,30 @@ def print_summary(tool: str, config: Path, begin_s: float, end_s: float,
         return
     head = (f"  {'vehicle':14s} {'controller':11s} {'role':8s} {'min_dist_m':>10s} "
             f"{'avg_mps':>8s} {'decisions':>9s} {'p95_us':>7s} {'collision':>9s} "
-            f"{'stuck_s':>7s}  crossed_first")
+            f"{'stuck_s':>7s} {'stall_s':>7s}  crossed_first")
     print(head)
     shown = rows if len(rows) <= 40 else sorted(
-        rows, key=lambda s: (not s.collision, -s.max_standstill_s, s.vehicle))[:40]
+        rows, key=lambda s: (not s.collision, -s.stalled_s, -s.max_standstill_s,
+                             s.vehicle))[:40]
     for s in shown:
         print(f"  {s.vehicle:14s} {s.controller:11s} {s.role:8s} "
               f"{s.min_distance_m * scale:10.3f} {s.avg_speed_mps * scale:8.3f} {s.decisions:9d} "
               f"{s.decision_p95_us:7.1f} {'YES' if s.collision else 'no':>9s} "
-              f"{s.max_standstill_s:7.1f}  {s.crossed_first}")
+              f"{s.max_standstill_s:7.1f} {s.stalled_s:7.1f}  {s.crossed_first}")
     if len(rows) > len(shown):
-        print(f"  ... {len(rows) - len(shown)} more (collisions and the longest standing shown; "
+        print(f"  ... {len(rows) - len(shown)} more (collisions and the longest stalled shown; "
               "all in --output)")
     n_coll = sum(s.collision for s in rows)
     stuck = max((s.max_standstill_s for s in rows), default=0.0)
-    print(f"  {n_coll} game vehicle(s) in a collision; longest standstill in a game {stuck:.1f} s")
+    stalled = sum(s.stalled_at_end for s in rows)
+    print(f"  {n_coll} game vehicle(s) in a collision; longest standstill in a game {stuck:.1f} s; "
+          f"{stalled} stalled at the end (covered less than {STALL_DISTANCE_M:g} m in the last "
+          f"{STALL_WINDOW_S:g} s)")
     if scale == 1.0:
         units = "distances and speeds in metres, SUMO's and the controller's alike (scale 1)"
     else:
         units = (f"distances and speeds in SUMO's metres; --output holds the controller's "
                  f"units, these / {scale:g} ({scale_source})")
-    print(f"  ({units}; stuck_s: the longest it stood still while in a game)")
+    print(f"  ({units}; stuck_s: the longest it stood still while in a game; stall_s: the "
+          f"longest it covered less than {STALL_DISTANCE_M:g} m in {STALL_WINDOW_S:g} s, whatever "
+          "its speed)")

@@ -6,6 +6,7 @@ hil loop are measured the same way. Figures are in controller units (world units
 
 from __future__ import annotations
 
+import collections
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -16,7 +17,45 @@ from gt_plugin.measure.listener import DecisionSample, StepSnapshot, VehicleSamp
 from gt_plugin.measure.metrics import summarise_latency
 from gt_plugin.measure.trace import TraceRow
 
-__all__ = ["VehicleSummary", "FleetRecorder", "TraceRecorder", "InGameStandstill", "in_a_game"]
+__all__ = ["VehicleSummary", "FleetRecorder", "TraceRecorder", "InGameStandstill", "in_a_game",
+           "Progress", "STALL_WINDOW_S", "STALL_DISTANCE_M"]
+
+STALL_WINDOW_S = 60.0  # a vehicle that covers less than STALL_DISTANCE_M in this long stalls
+STALL_DISTANCE_M = 1.0  # [world m], whatever its speed: one creeping at 1e-13 m/s stalls too
+
+
+class Progress:
+    """A vehicle's progress along its way: the distance it covered, step by step (SUMO's Euler
+    update: a step covers the speed after it times the step), and whether it has covered less
+    than ``STALL_DISTANCE_M`` over the last ``STALL_WINDOW_S`` (it stalls)."""
+
+    __slots__ = ("since", "odometer_m", "samples", "stall_since", "longest_stall_s", "last_t")
+
+    def __init__(self, t: float) -> None:
+        self.since = t
+        self.odometer_m = 0.0
+        self.samples: collections.deque[tuple[float, float]] = collections.deque([(t, 0.0)])
+        self.stall_since = math.nan
+        self.longest_stall_s = 0.0
+        self.last_t = t
+
+    def update(self, t: float, speed_mps: float) -> bool:
+        """The vehicle at ``t`` with this speed after the step; whether it stalls now."""
+        self.odometer_m += speed_mps * (t - self.last_t)
+        self.last_t = t
+        q = self.samples
+        q.append((t, self.odometer_m))
+        while len(q) > 1 and q[1][0] <= t - STALL_WINDOW_S + 1e-9:
+            q.popleft()
+        stalled = t - self.since >= STALL_WINDOW_S - 1e-9 and \
+            self.odometer_m - q[0][1] < STALL_DISTANCE_M
+        if stalled:
+            if not math.isfinite(self.stall_since):
+                self.stall_since = t - STALL_WINDOW_S  # it has made no way since then
+            self.longest_stall_s = max(self.longest_stall_s, t - self.stall_since)
+        else:
+            self.stall_since = math.nan
+        return stalled
 
 
 def in_a_game(d: DecisionSample) -> bool:
@@ -61,6 +100,8 @@ class VehicleSummary:
     clear_time_s: float
     sim_end_s: float
     max_standstill_s: float = 0.0
+    stalled_s: float = 0.0
+    stalled_at_end: bool = False
 
 
 @dataclass
@@ -79,6 +120,8 @@ class _Record:
     clear_after_m: float = 0.0  # past that point by this much, it has cleared it
     crossed: dict[str, float] = field(default_factory=dict)
     max_still_s: float = 0.0
+    progress: Progress | None = None
+    stalled_now: bool = False
 
 
 class FleetRecorder:
@@ -91,7 +134,10 @@ class FleetRecorder:
       (centre past it by half its own length plus half the other's width; ``+``-joined if at
       once; ``none``), and ``clear_time_s`` when it cleared it itself;
     - ``max_standstill_s``: the longest it stood still (below ``REST_SPEED_MPS``) while in a game
-      (playing with partners, or held for one).
+      (playing with partners, or held for one);
+    - ``stalled_s``: the longest it stalled, making less than ``STALL_DISTANCE_M`` of way in
+      ``STALL_WINDOW_S`` (measured by progress, whatever its speed), and ``stalled_at_end``:
+      whether it stalled when it left or the run ended.
 
     A vehicle's summary is made when it leaves (or at the end) and handed to ``on_done``.
     """
@@ -157,6 +203,9 @@ class FleetRecorder:
             if off is None or me.s_m > off + rec.conflict_at[1] + rec.clear_after_m:
                 rec.crossed[gid] = d.time_s  # also when the partner has gone
         rec.max_still_s = max(rec.max_still_s, self._still.update(d, me))
+        if rec.progress is None:
+            rec.progress = Progress(d.time_s)
+        rec.stalled_now = rec.progress.update(d.time_s, me.speed_mps)
         rec.decision_us.append(d.decision_us)
         rec.speed_sum += me.speed_mps / k
         rec.steps += 1
@@ -177,7 +226,9 @@ class FleetRecorder:
             decisions=lat.decisions, decision_mean_us=lat.mean_us, decision_p95_us=lat.p95_us,
             decision_max_us=lat.max_us, collision=rec.collision, crossed_first=crossed_first,
             clear_time_s=rec.crossed.get(vid, math.nan), sim_end_s=t_end,
-            max_standstill_s=rec.max_still_s)
+            max_standstill_s=rec.max_still_s,
+            stalled_s=rec.progress.longest_stall_s if rec.progress else 0.0,
+            stalled_at_end=rec.stalled_now)
         self.summaries.append(s)
         if self._on_done:
             self._on_done(s)

@@ -60,7 +60,8 @@ BATCH_PROVENANCE = ("matrix", "matrix_sha256", "params", "params_sha256", "noise
 # One row per game vehicle of a run (gt_plugin.run --output); units are the controller's.
 SUMMARY_COLUMNS = ("config", "vehicle", "controller", "role", "min_distance_m", "avg_speed_mps",
                    "decisions", "decision_mean_us", "decision_p95_us", "decision_max_us",
-                   "collision", "crossed_first", "clear_time_s", "sim_end_s", "max_standstill_s")
+                   "collision", "crossed_first", "clear_time_s", "sim_end_s", "max_standstill_s",
+                   "stalled_s", "stalled_at_end")
 # What made a run's --output, the same on every row after the columns above (docs/sumo.md): the
 # stage (sumo: gt_plugin.run; hil: hil_bridge.run), the policy of vehicles without gt.policy, the
 # base parameters, the scale, the seed (empty: the configuration's), --share, --end, the hil
