@@ -52,7 +52,8 @@ __all__ = ["TRAFFIC_COLUMNS", "TRAFFIC_FILE_COLUMNS", "TrafficTask", "selected",
 TRAFFIC_COLUMNS = ("network", "share", "seed", "model", "controller", "role", "policy", "params",
                    "sim_s", "departed", "arrived", "mean_duration_s", "mean_time_loss_s",
                    "collisions", "collisions_junction", "collisions_lane", "collisions_game",
-                   "standing_last_60s", "game_vehicles", "max_game_standstill_s",
+                   "standing_last_60s", "stalled_last_60s", "game_vehicles",
+                   "max_game_standstill_s",
                    "decision_us_per_vehicle_step", "wall_s", "error")
 TRAFFIC_FILE_COLUMNS = TRAFFIC_COLUMNS + TRAFFIC_PROVENANCE  # a traffic file's header
 
@@ -157,7 +158,8 @@ def _run(task: TrafficTask) -> Row:
         "collisions_junction": str(sum(k == "junction" for k in kinds)),
         "collisions_lane": str(sum(k != "junction" for k in kinds)),
         "collisions_game": str(sum(a in m.game or b in m.game for a, b in m.pairs)),
-        "standing_last_60s": str(m.standing()), "game_vehicles": str(len(m.game)),
+        "standing_last_60s": str(m.standing()), "stalled_last_60s": str(m.stalled()),
+        "game_vehicles": str(len(m.game)),
         "max_game_standstill_s": _fmt(m.max_standstill_s) if task.share is not None else "",
         "decision_us_per_vehicle_step": _fmt(m.decision_us / m.decisions) if m.decisions
         else "", "wall_s": _fmt(wall), "error": ""})

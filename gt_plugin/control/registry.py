@@ -151,6 +151,10 @@ class PolicyKind:
         them only for a policy that does).
     summary
         One line for help texts.
+    junction_model
+        Its vehicles share SUMO's junction model toward SUMO's own drivers (right of way, foes
+        inside the junction), the game among themselves (:mod:`gt_plugin.sumo.junction_model`);
+        False: SUMO gives way nowhere for them, the game does it all (the paper's).
     """
 
     name: str
@@ -158,14 +162,15 @@ class PolicyKind:
     rules: Callable[[Controller, PolicyOptions, str], list[Rule]]
     uses_estimates: bool
     summary: str
+    junction_model: bool = False
 
 
 POLICIES: Mapping[str, PolicyKind] = MappingProxyType({k.name: k for k in (
     PolicyKind("paper", PolicyOptions, lambda c, o, n: paper_rules(c, o), False,
                "the paper's algorithm (the default)"),
     PolicyKind("safe", SafeOptions, lambda c, o, n: safe_rules(c, o, n), True,  # type: ignore
-               "robust to estimation error, deadlock breaking, SUMO's right of way, a safety "
-               "filter"),
+               "robust to estimation error, deadlock breaking, SUMO's right of way toward its "
+               "drivers, a safety filter", junction_model=True),
 )})
 POLICY_NAMES: tuple[str, ...] = tuple(POLICIES)
 

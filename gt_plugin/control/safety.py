@@ -18,8 +18,10 @@ other if either
 The filter keeps the game's command when it is safe against every other vehicle; otherwise it
 takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
 closest to the game's; if none is safe, full braking while that still stops the ego's footprint
-short of the other's path, else the command that leaves the zones soonest (it is committed: going
-through is safer than stopping across the path). Decisions it changes carry ``note = "filter"``.
+short of the other's path, or while it stands where it is across nobody's path, or while, not yet
+in its zones, it is the second to arrive at each it cannot stop before; else the command that
+leaves the zones soonest (it is committed: going through is safer than stopping across the path).
+Decisions it changes carry ``note = "filter"``.
 
 **What it guarantees, and under which assumptions.** Two vehicles that both run it never occupy
 their zones at once, because (b) cannot hold for both at the same time and (a) keeps a vehicle out
@@ -109,7 +111,9 @@ def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
     """Whether the other, standing where it is reported (nearest within its position bound),
     may have its footprint across the band the ego's sweeps: then the ego cannot pass it (the
     band measured from the lanes where the loop gives it, so curved lanes inside a junction count
-    as they are)."""
+    as they are; measured from its pose against the ego's path where the stage knows poses)."""
+    if e.other_across_path is not None:
+        return e.other_across_path
     d_o = e.other_distance_m - view.uncertainty.other_position_m
     reach, _ = _reach(e.other_length_m, e.other_width_m, view.width_m, e.crossing_angle_rad,
                       e.other_band_m)
@@ -119,7 +123,10 @@ def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
 def in_the_others_way(view: EgoView, e: Encounter) -> bool:
     """The mirror of :func:`standing_in_the_way`: whether the ego, standing where it is (nearest
     within the other's view of it, the same bound), may have its footprint across the band the
-    other's sweeps (straight-line geometry: the other's view of the ego's lane is not measured)."""
+    other's sweeps (straight-line geometry: the other's view of the ego's lane is not measured,
+    but where the stage knows poses its pose against the other's path)."""
+    if e.ego_across_path is not None:
+        return e.ego_across_path
     d_me = e.ego_distance_m - view.uncertainty.other_position_m
     return d_me <= footprint_half_m(view.length_m, view.width_m, e.other_width_m,
                                     e.crossing_angle_rad)
@@ -138,6 +145,10 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     me_in, me_out = _reach(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
     o_in, o_out = _reach(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
     entry, leave = e.ego_distance_m - me_in - grow_me, e.ego_distance_m + me_out + grow_me
+    if e.other_keeps_rules and not e.ego_inside and e.ego_entry_m is not None:
+        # toward a driver of the world: wait at the stop line, not inside the junction, where
+        # SUMO's drivers take it for a vehicle that goes first and wait for it in turn
+        entry = min(entry, e.ego_entry_m - view.length_m / 2 - grow_me)
     if static:
         t_in = 0.0 if standing_in_the_way(view, e) else math.inf
         return entry, leave, t_in, e.other_distance_m - unc.other_position_m + o_out + grow_o
@@ -234,7 +245,29 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     # going through a car that stands in the way is no way out
     blocked = any((e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)
                   and standing_in_the_way(view, e) for e in encounters if e.known)
-    if blocked or all(to_entry + options.clearance_m + unc.own_position_m - stop > 0
-                      for to_entry, _, _, _ in zones):
+    # standing where, measured, it is across nobody's path: staying is no danger, driving on
+    # toward the crossing is (the others see it stand and keep out of its way)
+    clear_of_all = all(e.ego_across_path is False for e in encounters if e.known)
+    if blocked or clear_of_all or all(to_entry + options.clearance_m + unc.own_position_m - stop
+                                      > 0 for to_entry, _, _, _ in zones):
+        return lo, True
+    if _comes_second(v, zones, stop):
         return lo, True
     return best, True
+
+
+def _comes_second(v_mps: float, zones: Sequence[tuple[float, float, float, float]],
+                  stop_m: float) -> bool:
+    """Committed (it cannot stop before a zone) but not yet in it, it is the second to arrive:
+    for every zone it cannot stop before, the other can enter before the ego would at its speed.
+    Then braking lets the first one through, and going on would meet it there.
+
+    Of two vehicles that both run the filter, on the same reported states, at least one finds
+    itself second (the other's earliest entry is never later than its arrival at its speed:
+    were both first, each would arrive before the other's earliest entry, a contradiction), so
+    two committed vehicles no longer both drive on into one zone (a merge met late, after a lane
+    change of SUMO's, was the case that showed it)."""
+    if v_mps <= 0:
+        return False
+    late = [(to_entry, t_in) for to_entry, _, t_in, _ in zones if to_entry - stop_m < 0]
+    return bool(late) and all(to_entry > 0 and t_in <= to_entry / v_mps for to_entry, t_in in late)

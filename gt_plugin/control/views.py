@@ -55,6 +55,13 @@ class Encounter(NamedTuple):
     ego_band_m, other_band_m
         (before, after) the conflict point along each path over which the two lanes' centrelines
         are close (the network's own shapes; None: straight lines, as on the ideal stage).
+    other_across_path, ego_across_path
+        For a vehicle standing still: whether its footprint, where it stands, is across the other
+        one's path on the way through this conflict (measured from the poses where the stage has
+        them; None: not measured, the bands stand in).
+    ego_entry_m
+        The ego's centre to the start of the junction where they meet [m] (its stop line there;
+        None where the stage has no network).
     """
 
     other_id: str
@@ -77,6 +84,9 @@ class Encounter(NamedTuple):
     other_policy: str = ""
     ego_band_m: tuple[float, float] | None = None
     other_band_m: tuple[float, float] | None = None
+    other_across_path: bool | None = None
+    ego_across_path: bool | None = None
+    ego_entry_m: float | None = None
 
 
 class MutualEncounter(NamedTuple):

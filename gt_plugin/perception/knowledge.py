@@ -39,6 +39,9 @@ class Knows:
         A vehicle that left the ego's approach lane on another link and is still in its way.
     desired_speed
         The world's desired speed for the ego (its lane's limit times its speed factor).
+    poses
+        Every vehicle's footprint where it is: whether one standing still is across another's
+        path is measured, not taken from the lanes' bands.
     """
 
     right_of_way: bool
@@ -48,10 +51,11 @@ class Knows:
     exit_room: bool
     approach_lane: bool
     desired_speed: bool
+    poses: bool = False
 
 
 # SUMO: the network and the simulation tell a game vehicle all of it
-SUMO_KNOWS = Knows(True, True, True, True, True, True, True)
+SUMO_KNOWS = Knows(True, True, True, True, True, True, True, True)
 # a QCar 2 (the hil and qlabs stages, as the paper's cars): its own estimate and what the link
 # carries, the others' states, their ages and bounds, and each car's declared role and policy;
 # the paper's QCars use no map rules, and nothing else reaches the view

@@ -22,7 +22,7 @@ import math
 from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
-from gt_plugin.geometry import ConflictCache, Path
+from gt_plugin.geometry import Body, ConflictCache, Path, footprint_to_polyline_m
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
@@ -52,6 +52,11 @@ class Meeting(NamedTuple):
         Each link's signal state ('' where no light controls it).
     ego_inside, other_inside
         Each one has entered the junction.
+    other_across_path, ego_across_path
+        For one standing still: whether its footprint is across the other's path on the way
+        through this conflict (None: not measured).
+    ego_entry_m
+        The ego's centre to the start of the junction where they meet (None: no network).
     """
 
     other_id: str
@@ -66,6 +71,9 @@ class Meeting(NamedTuple):
     other_signal: str = ""
     ego_inside: bool = False
     other_inside: bool = False
+    other_across_path: bool | None = None
+    ego_across_path: bool | None = None
+    ego_entry_m: float | None = None
 
 
 class Look(NamedTuple):
@@ -121,6 +129,25 @@ class WorldReads(Protocol):
         """The vehicle ahead within ``range_m`` along the route and the gap to its rear."""
         ...
 
+    def pose(self, vehicle_id: str) -> tuple[float, float, float]:
+        """The centre (x, y) [m] and heading [rad] of the vehicle's footprint."""
+        ...
+
+
+ACROSS_MARGIN_M = 0.25  # [m] a standing footprint this close to a path's swept width is in it
+STANDING_MPS = 0.1  # world units: below this a vehicle stands (the policies' REST_SPEED_MPS)
+
+
+def across_path(pose: tuple[float, float, float], length_m: float, width_m: float, path: Path,
+                s_from_m: float, s_to_m: float, swept_half_width_m: float) -> bool:
+    """Whether a footprint standing at ``pose`` is across ``path`` between two arc lengths: its
+    distance to the path's centreline is below the half width the path's vehicle sweeps."""
+    step = 0.5
+    n = max(int((s_to_m - s_from_m) / step), 1)
+    pts = [path.pose_at(s_from_m + k * (s_to_m - s_from_m) / n)[:2] for k in range(n + 1)]
+    return footprint_to_polyline_m(pose, Body(length_m, width_m), pts) \
+        < swept_half_width_m + ACROSS_MARGIN_M
+
 
 class LinkScene:
     """Vehicles on paths through a network's lanes, indexed at the junctions they will use.
@@ -139,13 +166,17 @@ class LinkScene:
         Every vehicle as the egos know it (None: not in the world); asked once a step a vehicle,
         only for the vehicles a view needs.
     reads
-        The world's signal states and leaders.
+        The world's signal states, leaders and poses.
+    paths
+        Each vehicle's path (for whether one standing is across another's, with ``knows.poses``).
     """
 
     def __init__(self, knows: Knows, links: LinkTable, index: JunctionIndex,
                  passages: Mapping[str, tuple[Passage, ...]],
-                 sight: Callable[[str], Sighting | None], reads: WorldReads) -> None:
+                 sight: Callable[[str], Sighting | None], reads: WorldReads,
+                 paths: Mapping[str, Path | None] | None = None) -> None:
         self.knows = knows
+        self._paths = paths if knows.poses else None
         self._links = links
         self._index = index
         self._passages = passages
@@ -233,12 +264,17 @@ class LinkScene:
                     my_state = self._state(mine)
                 o_state = self._state(opas)
                 other = self.sighting(oid)
-                m = Meeting(oid, d_me, occ.to_start_m + c.s_b, c.angle_rad, c.band_a, c.band_b,
+                d_other = occ.to_start_m + c.s_b
+                other_across = ego_across = None
+                if self._paths is not None:
+                    other_across, ego_across = self._across(ego, other, d_me, d_other)
+                m = Meeting(oid, d_me, d_other, c.angle_rad, c.band_a, c.band_b,
                             my_state == "G" if mlink.signalised else mlink.major,
                             o_state == "G" if olink.signalised else olink.major,
                             my_state, o_state,
                             mine.s_start_m <= s_me or ego.lane_id.startswith(":"),
-                            occ.to_start_m <= 0 or other.lane_id.startswith(":"))
+                            occ.to_start_m <= 0 or other.lane_id.startswith(":"),
+                            other_across, ego_across, mine.s_start_m - s_me)
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:
@@ -256,6 +292,25 @@ class LinkScene:
                         mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
                                                       tb + c.s_b, c.angle_rad))
         return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap)
+
+    def _across(self, ego: EgoKnowledge, other: Sighting, d_me: float,
+                d_other: float) -> tuple[bool | None, bool | None]:
+        """For each of the two standing still: whether it is across the other's way through the
+        conflict (from its own place to a vehicle length beyond the point)."""
+        assert self._paths is not None
+        out: list[bool | None] = [None, None]
+        for k, (stand, by, by_s, by_d, by_len, by_w) in enumerate((
+                (other, ego.vehicle_id, ego.s_m, d_me, ego.length_m, ego.width_m),
+                (ego, other.vehicle_id, other.s_m, d_other, other.length_m, other.width_m))):
+            if stand.speed_mps >= STANDING_MPS:
+                continue
+            path = self._paths.get(by)
+            if path is None or by_s != by_s:  # no path, or not placed on it (NaN)
+                continue
+            out[k] = across_path(self._reads.pose(stand.vehicle_id), stand.length_m,
+                                 stand.width_m, path, by_s, by_s + max(by_d, 0.0) + by_len,
+                                 by_w / 2)
+        return out[0], out[1]
 
 
 class PathScene:

@@ -70,7 +70,9 @@ def view_of(scene: Scene, ego: EgoKnowledge, scale: float, time_s: float,
                 m.ego_inside if inside else False,  # ego_inside
                 o.keeps_rules if rules and not o.is_game else False,  # other_keeps_rules
                 o.role, o.policy,  # other_role, other_policy
-                m.ego_band_m if shapes else None, m.other_band_m if shapes else None))
+                m.ego_band_m if shapes else None, m.other_band_m if shapes else None,
+                m.other_across_path, m.ego_across_path,
+                m.ego_entry_m if knows.occupancy else None))
         else:
             encounters.append(Encounter(o.vehicle_id, m.ego_distance_m, math.nan, math.nan,
                                         m.angle_rad, o.length_m, o.width_m, known=False,

@@ -27,6 +27,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Iterator, Mapping, NamedTuple
 
+from gt_plugin.control import policy_kind
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import Path, PathError, build_path, lane_path
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
@@ -36,6 +37,7 @@ from gt_plugin.paramsets import PAPER, ParamSet
 from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkScene, Sighting,
                                   register_game_vehicle, view_of)
 from gt_plugin.specs import parse_spec
+from gt_plugin.sumo.junction_model import JunctionModelShare
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
 
 __all__ = ["LoopOptions", "PhaseTimes", "run_loop"]
@@ -57,7 +59,9 @@ class LoopOptions:
     policy
         The control policy of every game vehicle without its own ``gt.policy``.
     speed_mode
-        SUMO's speed mode for game vehicles (55: see ``gt_plugin.sumo.world.SPEED_MODE``).
+        SUMO's speed mode for game vehicles whose policy leaves SUMO's junction model out (55:
+        see ``gt_plugin.sumo.world.SPEED_MODE``); a policy that shares it (``safe``) drives under
+        ``gt_plugin.sumo.junction_model.JUNCTION_MODE``.
     assign
         Optional ``vehicle id -> {gt.* key: value}`` for vehicles whose files mark nothing (the
         traffic experiment's share of game vehicles); consulted when a vehicle departs.
@@ -180,10 +184,12 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     games: dict[str, GameVehicle] = {}
     tracks: dict[str, _Track] = {}
     passages: dict[str, tuple[Passage, ...]] = {}
+    paths: dict[str, Path | None] = {}
     keeps: dict[str, bool] = {}  # whether a world driver gives way by SUMO's rules (its vType's)
     links = LinkTable(world)
     approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
     widest = options.params.base  # the widest reach any game vehicle's model has
+    share = JunctionModelShare(world)
     clock = time.perf_counter_ns if phases is not None else None
     ns = phases.ns if phases is not None else {}
 
@@ -194,18 +200,21 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         present_set = set(present)
         for vid in [v for v in games if v not in present_set]:
             del games[vid]  # arrived, removed or teleported away
+            share.left(vid)
         for vid in [v for v in tracks if v not in present_set]:
             del tracks[vid]
             passages.pop(vid, None)
+            paths.pop(vid, None)
             keeps.pop(vid, None)
             approach.pop(vid, None)
         for vid in world.departed_ids():
             if vid in present_set and vid not in games:
-                g = _register(world, vid, options, dt)
+                g = _register(world, vid, options, dt, share)
                 if g is not None:
                     games[vid] = g
                     if g.spec.params.interaction_range_m() > widest.interaction_range_m():
                         widest = g.spec.params
+        share.refresh()
         if end_s is not None and t >= end_s - 1e-9:
             break
         if not present and world.min_expected() == 0:
@@ -225,6 +234,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                         raise  # a game vehicle must be able to follow its route
                     tracks[vid] = _Track(None)  # SUMO drives it; it cannot be a partner now
                 passages[vid] = tracks[vid].passages
+                paths[vid] = tracks[vid].path
             if not o.lane_id.startswith(":"):
                 approach[vid] = o.lane_id
         if clock:
@@ -252,7 +262,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
                             o.width_m, o.lane_id, False, k)
 
-        scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world)
+        scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world, paths)
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
             if clock:
@@ -300,8 +310,8 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     return t_end
 
 
-def _register(world: SumoWorld, vid: str, options: LoopOptions,
-              dt: float) -> GameVehicle | None:
+def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
+              share: JunctionModelShare) -> GameVehicle | None:
     """A departing vehicle as a game vehicle (None: SUMO drives it)."""
     if options.assign is not None and not world.parameter(vid, "gt.controller"):
         for key, value in options.assign(vid).items():
@@ -310,9 +320,13 @@ def _register(world: SumoWorld, vid: str, options: LoopOptions,
     spec = parse_spec(lambda k: world.parameter(vid, k), f"vehicle {vid!r}", options.params,
                       options.policy, limits, options.scale)
     if spec is None:
+        share.seen(vid, world.keeps_right_of_way(vid))
         return None
     g = register_game_vehicle(vid, spec, dt, options.scale, limits)
-    world.take_control(vid, options.speed_mode)
+    if policy_kind(spec.policy).junction_model:
+        share.join(vid)
+    else:
+        world.take_control(vid, options.speed_mode)
     return g
 
 

@@ -214,6 +214,7 @@ class SumoWorld:
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
         self._lane_cache: dict[str, tuple] = {}
         self._keeps: dict[str, bool] = {}
+        self._copies: set[str] = set()
 
     # --- time -------------------------------------------------------------------------------
     def step(self) -> None:
@@ -339,6 +340,21 @@ class SumoWorld:
         """Every vehicle's speed [m/s]."""
         v = self._ls.vehicle
         return {vid: v.getSpeed(vid) for vid in v.getIDList()}
+
+    def type_of(self, vehicle_id: str) -> str:
+        """The vehicle's vType id."""
+        return self._ls.vehicle.getTypeID(vehicle_id)
+
+    def retype(self, vehicle_id: str, type_id: str, copy_of: str) -> None:
+        """Give the vehicle the vType ``type_id``, a copy of ``copy_of`` made on first use; its
+        chosen speed factor is kept (the copy would draw a new one)."""
+        if type_id not in self._copies:
+            self._ls.vehicletype.copy(copy_of, type_id)
+            self._copies.add(type_id)
+        factor = self._ls.vehicle.getSpeedFactor(vehicle_id)
+        self._ls.vehicle.setType(vehicle_id, type_id)
+        self._ls.vehicle.setSpeedFactor(vehicle_id, factor)
+        self._vehicle_types.pop(vehicle_id, None)
 
     def take_control(self, vehicle_id: str, speed_mode: int = SPEED_MODE) -> None:
         """Command the vehicle's speed from now on, under ``speed_mode`` (see ``SPEED_MODE``)."""

@@ -1,7 +1,8 @@
 """Comparing fresh runs with the stored baseline (``tests/baseline/data``): helpers for the tests.
 
-Rows are compared on every column both sides have but the wall-clock ones, so a new column (a
-results file that records more) does not count as a change, while any figure that moves does.
+Rows are compared on every column both sides have but the wall-clock ones and the package's
+version (a release moves it, not a figure), so a new column (a results file that records more)
+does not count as a change, while any figure that moves does.
 """
 
 from __future__ import annotations
@@ -12,11 +13,12 @@ from pathlib import Path
 from tests.baseline.regenerate import (DATA, RUN_WALL, TRAFFIC_WALL, read_csv, run_rows,
                                        table_path, traffic_rows)
 
-__all__ = ["TIMING", "differences", "table_differences", "run_differences",
+__all__ = ["TIMING", "NOT_COMPARED", "differences", "table_differences", "run_differences",
            "traffic_differences"]
 
 TIMING = frozenset({"decision_mean_us", "decision_p95_us", "decision_wcet_us",
                     *RUN_WALL, *TRAFFIC_WALL})
+NOT_COMPARED = TIMING | {"version"}
 
 
 def differences(got: list[dict[str, str]], want: list[dict[str, str]],
@@ -26,7 +28,7 @@ def differences(got: list[dict[str, str]], want: list[dict[str, str]],
     if len(got) != len(want):
         out.append(f"{len(got)} rows, the baseline has {len(want)}")
     for g, w in zip(got, want):
-        cols = [c for c in w if c in g and c not in TIMING]
+        cols = [c for c in w if c in g and c not in NOT_COMPARED]
         diff = [f"{c}: {g[c]!r} (baseline {w[c]!r})" for c in cols if g[c] != w[c]]
         if diff:
             out.append(f"{'/'.join(w.get(k, '?') for k in key)}: " + "; ".join(diff))

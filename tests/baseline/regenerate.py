@@ -1,6 +1,6 @@
 """Regenerate the stored regression baseline in ``tests/baseline/data/`` (run from the repo root).
 
-    python -m tests.baseline.regenerate [tables] [traffic] [short] [--workers N]
+    python -m tests.baseline.regenerate [tables] [traffic] [short] [--policy P] [--workers N]
 
 What it stores, every wall-clock column left empty (so the files are the same bytes on every
 machine and every run):
@@ -99,13 +99,13 @@ def table_command(matrix: str, stage: str, policy: str, trials: int, output: Pat
             policy, "--workers", str(workers), "--output", str(output)]
 
 
-def regenerate_tables(workers: int) -> list[str]:
+def regenerate_tables(workers: int, policies: tuple[str, ...] = POLICIES) -> list[str]:
     from gt_plugin.batch import main as batch
 
     done = []
     for matrix, stages in TABLES:
         for stage in stages:
-            for policy in POLICIES:
+            for policy in policies:
                 out = table_path(matrix, stage, policy)
                 out.parent.mkdir(parents=True, exist_ok=True)
                 if out.exists():
@@ -173,15 +173,15 @@ def _run_task(task: tuple[str, str, str, str, float, str]) -> str:
 
 
 def regenerate_traffic(names: tuple[str, ...], shares: tuple[str, ...], duration_s: float,
-                       folder: str, workers: int) -> None:
+                       folder: str, workers: int, policies: tuple[str, ...] = POLICIES) -> None:
     cfgs = network_configs()
     for name in names:
-        for policy in POLICIES:
+        for policy in policies:
             rows = traffic_rows(cfgs[name], policy, shares, duration_s, workers)
             write_csv(DATA / folder / "traffic" / f"{name}_{policy}.csv", rows, list(rows[0]))
             print(f"{folder}/traffic/{name}_{policy}.csv: {len(rows)} rows", flush=True)
     tasks = [(name, str(cfgs[name]), policy, share, duration_s, folder)
-             for name in names for policy in POLICIES for share in shares]
+             for name in names for policy in policies for share in shares]
     with ProcessPoolExecutor(max_workers=workers) as ex:
         for line in ex.map(_run_task, tasks):
             print(line, flush=True)
@@ -201,21 +201,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("what", nargs="*", default=["tables", "traffic", "short"],
                     choices=["tables", "traffic", "short"])
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--policy", choices=POLICIES, action="append",
+                    help="regenerate only this policy's files (repeatable; default: both)")
     args = ap.parse_args(argv)
+    policies = tuple(args.policy) if args.policy else POLICIES
+    which = "both policies" if policies == POLICIES else "policy " + ", ".join(policies)
     prov = DATA / "PROVENANCE.md"
     lines = [f"- {date.today().isoformat()}, commit {_commit()}: "
-             f"`python -m tests.baseline.regenerate {' '.join(args.what)}`"]
+             f"`python -m tests.baseline.regenerate {' '.join(args.what)}"
+             + "".join(f" --policy {p}" for p in (args.policy or ())) + "`"]
     if "tables" in args.what:
-        for cmd in regenerate_tables(args.workers):
+        for cmd in regenerate_tables(args.workers, policies):
             lines.append(f"  - `{cmd}`")
     if "short" in args.what:
-        regenerate_traffic(SHORT, SHORT_SHARES, SHORT_DURATION_S, "short", args.workers)
+        regenerate_traffic(SHORT, SHORT_SHARES, SHORT_DURATION_S, "short", args.workers,
+                           policies)
         lines.append(f"  - short: {', '.join(SHORT)}; shares {', '.join(SHORT_SHARES)}; "
-                     f"{SHORT_DURATION_S:g} s; both policies")
+                     f"{SHORT_DURATION_S:g} s; {which}")
     if "traffic" in args.what:
-        regenerate_traffic(SURVEY, SHARES, DURATION_S, "survey", args.workers)
+        regenerate_traffic(SURVEY, SHARES, DURATION_S, "survey", args.workers, policies)
         lines.append(f"  - survey: {', '.join(SURVEY)}; shares {', '.join(SHARES)}; "
-                     f"{DURATION_S:g} s; both policies")
+                     f"{DURATION_S:g} s; {which}")
     DATA.mkdir(parents=True, exist_ok=True)
     head = "# Provenance of the stored baseline\n\nEach regeneration, newest last:\n\n"
     old = prov.read_text(encoding="utf-8") if prov.exists() else head

@@ -1,0 +1,73 @@
+"""Game vehicles inside SUMO's junction model: right of way toward SUMO's own drivers, the game
+among themselves (the ``safe`` policy in traffic).
+
+Pure speed commands under speed mode 55 leave SUMO's right of way out entirely, and two models
+that each wait for the other's vehicles stall mixed traffic (docs/traffic.md). A game vehicle of
+a policy that asks for it (``PolicyKind.junction_model``) instead drives under speed mode
+``JUNCTION_MODE`` (SUMO's car-following, accel and decel, right of way, red lights and foes
+inside the junction), so SUMO's junction model makes it give way to SUMO's drivers, and them to
+it, exactly as between two of SUMO's own; its command is an upper bound SUMO may lower. Toward
+every vehicle the game settles (the other game vehicles, and drivers of the world that ignore the
+rules, such as the paper's scripted obstacles), SUMO's junction model is told to look away:
+each game vehicle gets a copy of its vType (``<type>@gt``, its speed factor kept), and every game
+vehicle's ``junctionModel.ignoreTypes`` names the game copies and the rule-ignoring types seen.
+"""
+
+from __future__ import annotations
+
+from gt_plugin.sumo.world import SumoWorld
+
+__all__ = ["JUNCTION_MODE", "GAME_TYPE_SUFFIX", "JunctionModelShare"]
+
+# 0b0011111: safe speed, max accel, max decel, right of way, brake for red; bit 5 off: respect
+# foes already inside the junction (SUMO's default mode)
+JUNCTION_MODE = 31
+GAME_TYPE_SUFFIX = "@gt"
+
+
+class JunctionModelShare:
+    """The vehicles that share SUMO's junction model, and the types they ignore in it."""
+
+    def __init__(self, world: SumoWorld) -> None:
+        self._world = world
+        self._members: set[str] = set()
+        self._ignore: set[str] = set()
+        self._dirty = False
+
+    def join(self, vehicle_id: str) -> None:
+        """A game vehicle joins: its own game type, the junction model's speed mode."""
+        w = self._world
+        tid = w.type_of(vehicle_id)
+        game = tid if tid.endswith(GAME_TYPE_SUFFIX) else tid + GAME_TYPE_SUFFIX
+        if game != tid:
+            w.retype(vehicle_id, game, tid)
+        if game not in self._ignore:
+            self._ignore.add(game)
+            self._dirty = True
+        self._members.add(vehicle_id)
+        self._apply(vehicle_id)
+        w.take_control(vehicle_id, JUNCTION_MODE)
+
+    def seen(self, vehicle_id: str, keeps_rules: bool) -> None:
+        """A world driver departed: a type that ignores the rules is one the game settles."""
+        if keeps_rules:
+            return
+        tid = self._world.type_of(vehicle_id)
+        if tid not in self._ignore:
+            self._ignore.add(tid)
+            self._dirty = True
+
+    def left(self, vehicle_id: str) -> None:
+        self._members.discard(vehicle_id)
+
+    def refresh(self) -> None:
+        """Tell every member the types to ignore, if they changed."""
+        if not self._dirty:
+            return
+        self._dirty = False
+        for vid in self._members:
+            self._apply(vid)
+
+    def _apply(self, vehicle_id: str) -> None:
+        self._world.set_parameter(vehicle_id, "junctionModel.ignoreTypes",
+                                  " ".join(sorted(self._ignore)))

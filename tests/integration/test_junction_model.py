@@ -1,0 +1,104 @@
+"""Game vehicles of ``safe`` inside SUMO's junction model (real libsumo, the shipped network):
+their own vType copy, SUMO's right-of-way speed mode, and SUMO told to look away from every
+vehicle the game settles; ``paper`` keeps the paper's mode 55 and leaves the types alone."""
+
+from __future__ import annotations
+
+from gt_plugin.data import shipped_demo
+from gt_plugin.measure.listener import StepSnapshot
+from gt_plugin.sumo.junction_model import GAME_TYPE_SUFFIX, JUNCTION_MODE
+from gt_plugin.sumo.loop import LoopOptions, run_loop
+from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, sumo_binary_env
+
+
+class _Looks:
+    """Reads, each step, what SUMO holds for every game vehicle."""
+
+    def __init__(self) -> None:
+        import libsumo
+
+        self._v = libsumo.vehicle
+        self.seen: dict[str, set[tuple[str, int, str]]] = {}
+        self.others: dict[str, str] = {}
+
+    def step(self, snap: StepSnapshot) -> bool:
+        v = self._v
+        for d in snap.decisions:
+            vid = d.vehicle_id
+            self.seen.setdefault(vid, set()).add(
+                (v.getTypeID(vid), v.getSpeedMode(vid),
+                 v.getParameter(vid, "junctionModel.ignoreTypes")))
+        games = {d.vehicle_id for d in snap.decisions}
+        for vid in v.getIDList():
+            if vid not in games:
+                self.others[vid] = v.getTypeID(vid)
+        return True
+
+    def cleanup(self, time_s: float) -> None:
+        pass
+
+
+def _run(policy: str) -> _Looks:
+    sumo_binary_env()
+    world = SumoWorld(shipped_demo(), ["--no-warnings", "true"])
+    looks = _Looks()
+    try:
+        run_loop(world, LoopOptions(end_s=8.0, policy=policy), [looks])
+    finally:
+        world.close()
+    return looks
+
+
+def test_safe_game_vehicles_share_the_junction_model_and_it_ignores_what_the_game_settles():
+    looks = _run("safe")
+    assert looks.seen, "no game vehicle decided"
+    game_types = {t for states in looks.seen.values() for t, _, _ in states}
+    assert all(t.endswith(GAME_TYPE_SUFFIX) for t in game_types)
+    # the demo's scripted obstacle ignores the rules: the game settles it, SUMO looks away
+    ignoring = {t for t in looks.others.values() if t == "constant"}
+    assert ignoring, "the demo should hold a rule-ignoring obstacle"
+    for vid, states in looks.seen.items():
+        final = max(states, key=lambda s: len(s[2]))
+        assert all(mode == JUNCTION_MODE for _, mode, _ in states), vid
+        ignored = set(final[2].split())
+        assert game_types | ignoring <= ignored, (vid, final)
+        assert not ignored & {"car"}, "a rule-keeping driver's type must stay a foe"
+
+
+def test_paper_game_vehicles_keep_the_papers_speed_mode_and_their_types():
+    looks = _run("paper")
+    assert looks.seen
+    for vid, states in looks.seen.items():
+        assert all(mode == SPEED_MODE and not t.endswith(GAME_TYPE_SUFFIX) and ign == ""
+                   for t, mode, ign in states), (vid, states)
+
+
+def _speed_factors(policy: str) -> dict[str, float]:
+    import libsumo
+
+    sumo_binary_env()
+    world = SumoWorld(shipped_demo(), ["--no-warnings", "true"])
+    factors: dict[str, float] = {}
+
+    class _F:
+        def step(self, snap: StepSnapshot) -> bool:
+            for d in snap.decisions:
+                factors[d.vehicle_id] = libsumo.vehicle.getSpeedFactor(d.vehicle_id)
+            return True
+
+        def cleanup(self, time_s: float) -> None:
+            pass
+
+    try:
+        run_loop(world, LoopOptions(end_s=3.0, policy=policy), [_F()])
+    finally:
+        world.close()
+    return factors
+
+
+def test_the_game_type_copy_keeps_each_vehicles_drawn_speed_factor():
+    # the demo's game vType draws a speed factor per vehicle (SUMO's default spread): the copy
+    # must not draw anew, or a vehicle's desired speed would depend on the policy
+    paper, safe = _speed_factors("paper"), _speed_factors("safe")
+    assert paper and paper == safe
+    assert len(set(paper.values())) > 1  # drawn, not the type's 1.0
