@@ -23,6 +23,7 @@ import numpy as np
 
 from gt_plugin.game import warm_up
 from gt_plugin.measure.listener import StepSnapshot
+from gt_plugin.measure.trace import RUN_PROVENANCE
 from gt_plugin.outputs import RunOutputs
 from gt_plugin.paramsets import load_params
 from gt_plugin.specs import ShareAssignment
@@ -67,7 +68,8 @@ def plugin(cfg: str, duration: float, share: float, policy: str
     w = SumoWorld(cfg, ARGS)
     try:
         end = w.time_s() + duration
-        outputs = RunOutputs(cfg, None, None)  # what the run command always keeps
+        # what the run command always keeps (no file: the provenance columns stay empty)
+        outputs = RunOutputs(cfg, None, None, dict.fromkeys(RUN_PROVENANCE, ""))
         t0 = time.perf_counter()
         run_loop(w, LoopOptions(scale=1.0, params=load_params("full-scale"), end_s=end,
                                 policy=policy, assign=ShareAssignment(0, share)),

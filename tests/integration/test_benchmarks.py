@@ -1,0 +1,35 @@
+"""The benchmarks still run (they print figures, never checked against a time: only that they
+complete and print a row per run; a benchmark that breaks silently measures nothing)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _bench(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True,
+                          cwd=ROOT, timeout=600)
+
+
+def test_the_grid_scaling_benchmark_prints_a_row_per_demand_and_its_figure(tmp_path):
+    fig = tmp_path / "g.png"
+    r = _bench("benchmarks.grid_scaling", "--factors", "1,2", "--duration", "10", "--size", "3",
+               "--figure", str(fig))
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| ") and "x |" in ln]
+    assert [ln.split("|")[1].strip() for ln in rows] == ["1x", "2x"]
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_traffic_scale_benchmark_prints_a_row_with_its_phases():
+    r = _bench("benchmarks.traffic_scale", "--networks", "cologne1", "--shares", "1",
+               "--duration", "5")
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| cologne1 |")]
+    assert len(rows) == 1
+    split = rows[0].split("|")[6].split("/")
+    assert len(split) == 7  # read, index, views, decisions, commands, listeners, SUMO's step
