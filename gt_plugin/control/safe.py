@@ -62,6 +62,29 @@ still stop before its zone; neither is first when they are about level, and both
 consistent hierarchy, or a clear arrival order, then costs no time; two cars level with each
 other never enter together (the filter) and never wait for ever (deadlock breaking). Exchanged
 over the link: the states the paper's cars send, and, once, each car's role and policy.
+
+**Circular waits, and where the guarantee ends.** Every rule above is applied by each vehicle
+alone from what it observes; the waits they can create, and what resolves each:
+
+- *game vehicle for game vehicle*, at one junction: deadlock breaking. The order is total and
+  every member computes it from the same observed states, so a wait cycle among game vehicles
+  that see each other ends: after ``wait_s`` the highest goes, the others follow as it clears.
+- *game vehicle for one of SUMO's drivers, and back*: in SUMO the vehicles of this policy drive
+  inside SUMO's junction model (:mod:`gt_plugin.sumo.junction_model`), which settles right of way
+  between them and SUMO's drivers exactly as between two of SUMO's own, and a game vehicle that
+  waits for a driver of the world waits at its stop line, where SUMO's drivers see it stand and
+  drop their wait for it. The waits between the two kinds are then SUMO's own relation, resolved
+  where SUMO resolves it for its own drivers (its priorities, its blockage timeouts); the game
+  adds none toward a driver that keeps the rules (a driver that will give way is no partner).
+- *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
+  (keep clear), as SUMO's drivers do not, so none stands inside one waiting for a queue beyond it.
+
+The guarantee ends (a) where the members of a group do not observe the same states (errors beyond
+their bounds, a vehicle outside another's reach); (b) in a mixed cycle where the game's order
+among game vehicles runs against SUMO's priorities through a driver of SUMO's (A waits for B by
+the game, B for C and C for A by SUMO's rules): deadlock breaking serves only its game members,
+so such a cycle ends only when SUMO's blockage timeout moves C; (c) at gridlock of queues around a
+block, which SUMO alone shows at the same demand. docs/robustness.md measures what remains.
 """
 
 from __future__ import annotations
