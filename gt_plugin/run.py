@@ -27,6 +27,7 @@ from gt_plugin.paramsets import ParamSetError, load_params
 from gt_plugin.resultfile import claim, params_provenance
 from gt_plugin.specs import ShareAssignment, SpecError, scan_route_files
 from gt_plugin.sumo.config import SumoConfigError, read_config
+from gt_plugin.sumo.display import ShowStates
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 
 __all__ = ["main"]
@@ -124,7 +125,7 @@ def _run(args: argparse.Namespace, extra: list[str]) -> int:
         try:
             end_t = run_loop(world, LoopOptions(scale=args.scale, params=pset, end_s=args.end,
                                                 policy=args.policy, assign=assign),
-                             [*outputs.listeners, progress])
+                             [*outputs.listeners, progress, ShowStates(world)])
         except (SpecError, PathError) as exc:
             raise UserError(str(exc)) from None
     except BaseException as exc:

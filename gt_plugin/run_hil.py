@@ -34,6 +34,7 @@ from gt_plugin.resultfile import claim, params_provenance, replaced_when_written
 from gt_plugin.specs import SpecError, scan_route_files
 from gt_plugin.stages.hil_loop import HilRun, run_hil
 from gt_plugin.sumo.config import SumoConfigError, read_config
+from gt_plugin.sumo.display import ShowStates
 from hil_bridge import FAULT_KINDS, HilParams, PalQCar2, QCarUnavailableError, SimulatedQCar2
 from hil_bridge.protocol import QCar2
 
@@ -145,7 +146,8 @@ def _run(args: argparse.Namespace, extra: list[str]) -> HilRun:
         compile_kernels_if_cold(base)
         progress = SimProgress(begin, end, sys.stderr, "hil")
         run = run_hil(world, params, args.seed, end, latency_skip_s=2.0, make_car=make_car,
-                      listeners=[*outputs.listeners, progress], base=base, policy=args.policy)
+                      listeners=[*outputs.listeners, progress, ShowStates(world)], base=base,
+                      policy=args.policy)
         end_t = world.time_s()
     except BaseException as exc:
         keep = isinstance(exc, Exception)  # bad input: finished rows kept; interrupted: not

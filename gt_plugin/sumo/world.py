@@ -177,6 +177,7 @@ class SumoWorld:
             import libsumo as api  # imported here: the pure parts of the plugin never need it
 
         self._ls = api
+        self._gui = gui
         exe = _binary("sumo-gui") if gui else (_binary("sumo") if traci else "sumo")
         user_log = _option(extra_args, "--error-log", "-l")
         own_log = user_log is None
@@ -354,6 +355,28 @@ class SumoWorld:
     def collisions(self) -> list[tuple[str, str, str]]:
         """(collider, victim, type) of the collisions SUMO detected in the last step."""
         return [(c.collider, c.victim, c.type) for c in self._ls.simulation.getCollisions()]
+
+    # --- what sumo-gui and SUMO's outputs show (nothing of it moves a vehicle) -------------------
+    def set_colour(self, vehicle_id: str, rgba: tuple[int, int, int, int]) -> None:
+        """Paint the vehicle (sumo-gui; the ``color`` of SUMO's outputs)."""
+        self._ls.vehicle.setColor(vehicle_id, rgba)
+
+    def show_area(self, x_min: float, y_min: float, x_max: float, y_max: float,
+                  view: str = "View #0") -> None:
+        """Zoom sumo-gui's view onto this rectangle of the network [m] (``gui=True`` only)."""
+        if not self._gui:
+            raise RuntimeError("a view to zoom needs sumo-gui (SumoWorld(..., gui=True))")
+        self._ls.gui.setBoundary(view, x_min, y_min, x_max, y_max)
+
+    def screenshot(self, path: Path, width: int = -1, height: int = -1,
+                   view: str = "View #0") -> None:
+        """Save sumo-gui's view to ``path`` (PNG by its extension; -1: the view's own size).
+
+        SUMO writes the file during the next step. Only through ``sumo-gui`` (``gui=True``).
+        """
+        if not self._gui:
+            raise RuntimeError("a screenshot needs sumo-gui (SumoWorld(..., gui=True))")
+        self._ls.gui.screenshot(view, str(path), width, height)
 
     # --- lanes (the paths.LaneSource protocol) ----------------------------------------------------
     def lane_shape(self, lane_id: str) -> Sequence[tuple[float, float]]:
