@@ -83,14 +83,18 @@ def _read(path: Path) -> str:
         return ""
 
 
+# what sumo-gui (FOX) prints, and nothing else, when it cannot open the display it is given
+_NO_DISPLAY = "unable to open display"
+
+
 def _split(text: str) -> tuple[list[str], list[str]]:
     """SUMO's error messages in ``text`` (an ``Error`` line with its indented continuation lines,
-    each one line) and the other lines."""
+    each one line; sumo-gui's display that cannot be opened) and the other lines."""
     errors: list[str] = []
     rest: list[str] = []
     in_error = False
     for ln in text.splitlines(keepends=True):
-        if ln.strip().startswith("Error"):
+        if ln.strip().startswith("Error") or _NO_DISPLAY in ln:
             errors.append(ln.strip())
             in_error = True
         elif in_error and ln[:1].isspace() and ln.strip():
@@ -210,6 +214,12 @@ class SumoWorld:
                                              "") or str(failed)
             if self._log is not None:
                 self._log.unlink(missing_ok=True)
+            if gui and _NO_DISPLAY in reason:
+                shown = os.environ.get("DISPLAY", "")
+                raise GuiUnavailableError(
+                    f"--gui: sumo-gui cannot open the display DISPLAY={shown} (no X server "
+                    "answers there); start one or set DISPLAY to one, or leave out --gui for "
+                    "the headless run") from None
             raise SumoStartError(reason) from None
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
