@@ -71,16 +71,15 @@ def decision_state(decision: Decision, speed_mps: float, still_s: float) -> str:
     str
         One of :data:`DECISION_STATES`.
     """
-    note = decision.note
+    a, partners, held, _, note = decision
     if note == _PRIORITY:
         return DEADLOCK_BREAKING
-    if not engaged(decision):
+    if not (partners or held or note):  # engaged(decision), inline: this runs every step
         return FREE
     waits = note in _WAITS
     if not waits and still_s >= STALL_S - 1e-9:
         return STALLED
-    a = decision.accel_mps2
-    if waits or decision.held or a < 0.0 or (a <= 0.0 and speed_mps < REST_SPEED_MPS):
+    if waits or held or a < 0.0 or (a <= 0.0 and speed_mps < REST_SPEED_MPS):
         return YIELDING
     return GOING
 
@@ -108,15 +107,23 @@ class DecisionStates:
         str or None
             Its new state, or None if it is the state it had.
         """
-        if speed_mps < REST_SPEED_MPS and engaged(decision) and decision.note not in _WAITS:
-            still = time_s - self._since.setdefault(vehicle_id, time_s)
+        _, partners, held, _, note = decision
+        since = self._since
+        if not (partners or held or note):  # alone: the common case, kept short (every step)
+            if since:
+                since.pop(vehicle_id, None)
+            state: str = FREE
         else:
-            self._since.pop(vehicle_id, None)
-            still = 0.0
-        state = decision_state(decision, speed_mps, still)
-        if self._last.get(vehicle_id) == state:
+            if speed_mps < REST_SPEED_MPS and note not in _WAITS:
+                still = time_s - since.setdefault(vehicle_id, time_s)
+            else:
+                since.pop(vehicle_id, None)
+                still = 0.0
+            state = decision_state(decision, speed_mps, still)
+        last = self._last
+        if last.get(vehicle_id) == state:
             return None
-        self._last[vehicle_id] = state
+        last[vehicle_id] = state
         return state
 
     def state(self, vehicle_id: str) -> str | None:
