@@ -83,14 +83,18 @@ def _read(path: Path) -> str:
         return ""
 
 
+# what sumo-gui (FOX) prints, and nothing else, when it cannot open the display it is given
+_NO_DISPLAY = "unable to open display"
+
+
 def _split(text: str) -> tuple[list[str], list[str]]:
     """SUMO's error messages in ``text`` (an ``Error`` line with its indented continuation lines,
-    each one line) and the other lines."""
+    each one line; sumo-gui's display that cannot be opened) and the other lines."""
     errors: list[str] = []
     rest: list[str] = []
     in_error = False
     for ln in text.splitlines(keepends=True):
-        if ln.strip().startswith("Error"):
+        if ln.strip().startswith("Error") or _NO_DISPLAY in ln:
             errors.append(ln.strip())
             in_error = True
         elif in_error and ln[:1].isspace() and ln.strip():
@@ -177,6 +181,7 @@ class SumoWorld:
             import libsumo as api  # imported here: the pure parts of the plugin never need it
 
         self._ls = api
+        self._gui = gui
         exe = _binary("sumo-gui") if gui else (_binary("sumo") if traci else "sumo")
         user_log = _option(extra_args, "--error-log", "-l")
         own_log = user_log is None
@@ -209,6 +214,12 @@ class SumoWorld:
                                              "") or str(failed)
             if self._log is not None:
                 self._log.unlink(missing_ok=True)
+            if gui and _NO_DISPLAY in reason:
+                shown = os.environ.get("DISPLAY", "")
+                raise GuiUnavailableError(
+                    f"--gui: sumo-gui cannot open the display DISPLAY={shown} (no X server "
+                    "answers there); start one or set DISPLAY to one, or leave out --gui for "
+                    "the headless run") from None
             raise SumoStartError(reason) from None
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
@@ -370,6 +381,28 @@ class SumoWorld:
     def collisions(self) -> list[tuple[str, str, str]]:
         """(collider, victim, type) of the collisions SUMO detected in the last step."""
         return [(c.collider, c.victim, c.type) for c in self._ls.simulation.getCollisions()]
+
+    # --- what sumo-gui and SUMO's outputs show (nothing of it moves a vehicle) -------------------
+    def set_colour(self, vehicle_id: str, rgba: tuple[int, int, int, int]) -> None:
+        """Paint the vehicle (sumo-gui; the ``color`` of SUMO's outputs)."""
+        self._ls.vehicle.setColor(vehicle_id, rgba)
+
+    def show_area(self, x_min: float, y_min: float, x_max: float, y_max: float,
+                  view: str = "View #0") -> None:
+        """Zoom sumo-gui's view onto this rectangle of the network [m] (``gui=True`` only)."""
+        if not self._gui:
+            raise RuntimeError("a view to zoom needs sumo-gui (SumoWorld(..., gui=True))")
+        self._ls.gui.setBoundary(view, x_min, y_min, x_max, y_max)
+
+    def screenshot(self, path: Path, width: int = -1, height: int = -1,
+                   view: str = "View #0") -> None:
+        """Save sumo-gui's view to ``path`` (PNG by its extension; -1: the view's own size).
+
+        SUMO writes the file during the next step. Only through ``sumo-gui`` (``gui=True``).
+        """
+        if not self._gui:
+            raise RuntimeError("a screenshot needs sumo-gui (SumoWorld(..., gui=True))")
+        self._ls.gui.screenshot(view, str(path), width, height)
 
     # --- lanes (the paths.LaneSource protocol) ----------------------------------------------------
     def lane_shape(self, lane_id: str) -> Sequence[tuple[float, float]]:
