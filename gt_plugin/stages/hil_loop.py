@@ -221,7 +221,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
             present = world.vehicle_ids()
             if not present and world.min_expected() == 0:
                 break
-            obs = world.observe_all(present)
+            obs = world.observe_all(present, False)  # lane, place, speed: all the bridge reads
             for vid in [v for v in cars if v not in obs]:
                 close_car(vid)
                 conflicts.forget(vid)
@@ -242,7 +242,7 @@ def run_hil(world: SumoWorld, params: HilParams, seed: int, end_s: float,
                 b.t_obs = t_step
             for car in cars.values():
                 car.truth_at_step = car.driver.progress_true_m()
-            collisions = tuple(world.collisions())
+            collisions = tuple(world.collisions()) if active else ()  # only listeners read it
             events: list[tuple[float, int, str]] = []
             for j in range(ticks_per_step):
                 events.append((t_step + j * period, 0, ""))  # the world's grid: sample, sense
