@@ -22,7 +22,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from benchmarks.traffic_scale import bare, plugin
+from benchmarks.traffic_scale import bare, decision_spread, phase_split, plugin
 from gt_plugin.game import warm_up
 from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.world import sumo_binary_env
@@ -113,8 +113,9 @@ def main() -> int:
     print(f"{title}; base demand one trip per {BASE_PERIOD_S:g} s; stepping time, start-up "
           "left out")
     print("| demand | vehicles per step | SUMO own [s] | plugin [s] | ratio | extra us per "
-          "vehicle-step | vs the smallest demand |")
-    print("|---|---|---|---|---|---|---|")
+          "vehicle-step | vs the smallest demand | plugin's time: read / index / views / "
+          "decisions / commands / listeners / SUMO step [%] | decision us median / p95 / max |")
+    print("|---|---|---|---|---|---|---|---|---|")
     rows: list[tuple[float, float, float]] = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -123,13 +124,13 @@ def main() -> int:
             cfg = str(make_demand(folder, net, factor, args.duration))
             bare(cfg, 5.0)  # warm the file cache and libsumo once
             t_bare = bare(cfg, args.duration)
-            t_plug, ph, _ = plugin(cfg, args.duration, args.share, args.policy)
+            t_plug, ph, times = plugin(cfg, args.duration, args.share, args.policy)
             per_step = ph.vehicle_steps / max(ph.steps, 1)
             extra_us = (t_plug - t_bare) * 1e6 / max(ph.vehicle_steps, 1)
             rows.append((factor, per_step, extra_us))
             print(f"| {factor:g}x | {per_step:.0f} | {t_bare:.2f} | {t_plug:.2f} | "
-                  f"{t_plug / t_bare:.1f}x | {extra_us:.1f} | {extra_us / rows[0][2]:.2f} |",
-                  flush=True)
+                  f"{t_plug / t_bare:.1f}x | {extra_us:.1f} | {extra_us / rows[0][2]:.2f} | "
+                  f"{phase_split(ph)} | {decision_spread(times.us)} |", flush=True)
     if args.figure is not None:
         write_figure(args.figure, rows, title)
         print(f"figure: {args.figure}")

@@ -79,6 +79,18 @@ def plugin(cfg: str, duration: float, share: float, policy: str
         w.close()
 
 
+def phase_split(ph: PhaseTimes) -> str:
+    """Each phase's share of the loop's time [%], in ``PhaseTimes.PHASES`` order."""
+    total = sum(ph.ns.values()) or 1
+    return " / ".join(f"{100 * ph.ns[k] / total:.0f}" for k in PhaseTimes.PHASES)
+
+
+def decision_spread(us: list[float]) -> str:
+    """Median / p95 / max of the decision times [us]."""
+    a = np.array(us) if us else np.array([np.nan])
+    return f"{np.median(a):.1f} / {np.percentile(a, 95):.1f} / {a.max():.0f}"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--networks", default="cologne3,ingolstadt21,cologne1,cologne1_unsig",
@@ -104,13 +116,10 @@ def main() -> int:
         for share in (float(s) for s in args.shares.split(",")):
             t_bare = bare(cfg, args.duration)
             t_plug, ph, times = plugin(cfg, args.duration, share, args.policy)
-            total = sum(ph.ns.values()) or 1
-            split = " / ".join(f"{100 * ph.ns[k] / total:.0f}" for k in PhaseTimes.PHASES)
             extra_us = (t_plug - t_bare) * 1e6 / max(ph.vehicle_steps, 1)
-            us = np.array(times.us) if times.us else np.array([np.nan])
             print(f"| {name} | {share:g} | {t_bare:.2f} | {t_plug:.2f} | "
-                  f"{t_plug / t_bare:.1f}x | {split} | {extra_us:.1f} | "
-                  f"{np.median(us):.1f} / {np.percentile(us, 95):.1f} / {us.max():.0f} | "
+                  f"{t_plug / t_bare:.1f}x | {phase_split(ph)} | {extra_us:.1f} | "
+                  f"{decision_spread(times.us)} | "
                   f"{ph.vehicle_steps / max(ph.steps, 1):.0f} |", flush=True)
     return 0
 

@@ -10,7 +10,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m"]
+import numpy as np
+
+__all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m",
+           "footprint_within_m"]
 
 
 @dataclass(frozen=True)
@@ -102,3 +105,29 @@ def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
             if best == 0.0:
                 return 0.0
     return best
+
+
+def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
+                       points: list[tuple[float, float]], limit_m: float) -> bool:
+    """``footprint_to_polyline_m(pose_xyh, body, points) < limit_m``, decided mostly from the
+    centre's distance to the polyline (one vectorised pass): the footprint is no farther than its
+    centre and no nearer than the centre less half its diagonal; only between the two is the
+    footprint's own distance computed."""
+    x, y, _ = pose_xyh
+    p = np.asarray(points, dtype=float)
+    if len(p) < 2:
+        return footprint_to_polyline_m(pose_xyh, body, points) < limit_m
+    a, b = p[:-1], p[1:]
+    d = b - a
+    span = (d * d).sum(axis=1)
+    rel = np.array([x, y]) - a
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f = np.where(span > 0, (rel * d).sum(axis=1) / np.where(span > 0, span, 1.0), 0.0)
+    f = np.clip(f, 0.0, 1.0)
+    near = a + f[:, None] * d
+    centre = float(np.sqrt(((near - np.array([x, y])) ** 2).sum(axis=1)).min())
+    if centre < limit_m:
+        return True
+    if centre - math.hypot(body.length_m / 2, body.width_m / 2) >= limit_m:
+        return False
+    return footprint_to_polyline_m(pose_xyh, body, points) < limit_m

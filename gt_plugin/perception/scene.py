@@ -22,7 +22,7 @@ import math
 from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
-from gt_plugin.geometry import Body, ConflictCache, Path, footprint_to_polyline_m
+from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
@@ -145,8 +145,8 @@ def across_path(pose: tuple[float, float, float], length_m: float, width_m: floa
     step = 0.5
     n = max(int((s_to_m - s_from_m) / step), 1)
     pts = [path.pose_at(s_from_m + k * (s_to_m - s_from_m) / n)[:2] for k in range(n + 1)]
-    return footprint_to_polyline_m(pose, Body(length_m, width_m), pts) \
-        < swept_half_width_m + ACROSS_MARGIN_M
+    return footprint_within_m(pose, Body(length_m, width_m), pts,
+                              swept_half_width_m + ACROSS_MARGIN_M)
 
 
 class LinkScene:

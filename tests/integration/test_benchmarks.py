@@ -22,6 +22,7 @@ def test_the_grid_scaling_benchmark_prints_a_row_per_demand_and_its_figure(tmp_p
     assert r.returncode == 0, r.stderr[-2000:]
     rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| ") and "x |" in ln]
     assert [ln.split("|")[1].strip() for ln in rows] == ["1x", "2x"]
+    assert all(len(ln.split("|")[8].split("/")) == 7 for ln in rows)  # the phases
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

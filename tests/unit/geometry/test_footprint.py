@@ -69,3 +69,20 @@ def test_the_distance_matches_a_sampled_one_for_random_poses():
         got = footprint_to_polyline_m(pose_, car, pts)
         want = _brute_distance(pose_, car, pts)
         assert got <= want + 1e-9 and want - got < 0.05, (pose_, pts, got, want)
+
+
+def test_the_quick_within_test_agrees_with_the_distance_everywhere():
+    import random
+
+    from gt_plugin.geometry import footprint_to_polyline_m, footprint_within_m
+
+    rng = random.Random(11)
+    car = Body(4.5, 1.8)
+    for _ in range(3000):
+        pts = [(rng.uniform(-8, 8), rng.uniform(-8, 8)) for _ in range(rng.randint(1, 6))]
+        if rng.random() < 0.1:
+            pts.append(pts[-1])  # a repeated point: a zero-length segment
+        pose_ = (rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-math.pi, math.pi))
+        limit = rng.uniform(0.0, 4.0)
+        assert footprint_within_m(pose_, car, pts, limit) == (
+            footprint_to_polyline_m(pose_, car, pts) < limit), (pose_, pts, limit)
