@@ -138,3 +138,20 @@ def test_the_documented_price_of_safety_is_the_baselines(name, matrix, stage):
                         str(table_path(matrix, stage, "safe"))],
                        capture_output=True, text=True, cwd=ROOT, check=True)
     assert r.stdout == (DOCS / "robustness" / f"price_{name}.md").read_text(encoding="utf-8")
+
+
+def test_the_documented_traffic_survey_is_the_baselines():
+    """docs/results/traffic/survey.md (the table and targets docs/traffic.md shows) is what
+    analysis.traffic_summary makes of the stored survey rows."""
+    import subprocess
+    import sys
+
+    from tests.baseline.regenerate import DATA
+
+    files = sorted(str(p) for p in (DATA / "survey" / "traffic").glob("*.csv"))
+    r = subprocess.run([sys.executable, "-m", "analysis.traffic_summary", *files, "--targets"],
+                       capture_output=True, text=True, cwd=ROOT, check=True)
+    shown = (ROOT / "docs" / "results" / "traffic" / "survey.md").read_text(encoding="utf-8")
+    assert r.stdout == shown
+    doc = (ROOT / "docs" / "traffic.md").read_text(encoding="utf-8")
+    assert all(line in doc for line in shown.strip().splitlines())
