@@ -20,7 +20,8 @@ def test_the_grid_scaling_benchmark_prints_a_row_per_demand_and_its_figure(tmp_p
     r = _bench("benchmarks.grid_scaling", "--factors", "1,2", "--duration", "10", "--size", "3",
                "--figure", str(fig))
     assert r.returncode == 0, r.stderr[-2000:]
-    rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| ") and "x |" in ln]
+    rows = [ln for ln in r.stdout.splitlines() if ln.split("|")[1:2] != []
+            and ln.split("|")[1].strip()[:1].isdigit()]
     assert [ln.split("|")[1].strip() for ln in rows] == ["1x", "2x"]
     assert all(len(ln.split("|")[8].split("/")) == 7 for ln in rows)  # the phases
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

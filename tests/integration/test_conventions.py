@@ -158,7 +158,9 @@ def test_an_interrupted_run_leaves_the_previous_file_as_it_was(tmp_path):
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not partial.exists():
         time.sleep(0.05)
-    time.sleep(1.0)
+    # the file is opened before SUMO starts, and SUMO's own handler takes a SIGINT that comes
+    # while it loads (the run then ends as if complete): interrupt once it surely steps
+    time.sleep(5.0)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
