@@ -152,9 +152,12 @@ def test_an_interrupted_run_leaves_the_previous_file_as_it_was(tmp_path):
     out.write_text("the previous rows\n")
     partial = tmp_path / "o.csv.partial"
     # real time: 20 simulated seconds take 20 s, so the interrupt comes in the middle
+    # a suite started in the background (`cmd &` in a script) inherits SIGINT ignored, and
+    # Python then never turns it into KeyboardInterrupt: give the run the default, as a terminal
     p = subprocess.Popen([sys.executable, "-m", "hil_bridge.run", "--realtime", "--end", "20",
                           "--overwrite", "--output", str(out)], cwd=ROOT,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not partial.exists():
         time.sleep(0.05)
