@@ -12,6 +12,10 @@ evaluated and the index tie-break decides it.
 
 The kernels are compiled on first call and cached on disk (``cache=True``); nothing is compiled at
 import. ``p`` is ``GameParams.kernel_scalars``: dt, th_s, th_e, th_c, beta, d_safe, v_des, cos, far_sq.
+
+Each kernel is bound to its compiled form by a call (``f = _compile(f)``) rather than by decorator
+syntax: the same dispatcher, but mutation testing (mutmut leaves decorated functions alone) reaches
+its body; under ``NUMBA_DISABLE_JIT=1`` it is the plain function (``docs/mutation.md``).
 """
 
 from __future__ import annotations
@@ -23,10 +27,12 @@ from numba import njit
 
 __all__ = ["nash_kernel", "stackelberg_kernel", "free_kernel"]
 
+# numba compiles each kernel on its first call (cached on disk; the GIL released while it runs)
+_compile = njit(cache=True, nogil=True)
+
 _DT, _TH_S, _TH_E, _TH_C, _BETA, _DSAFE, _VDES, _COS, _FAR_SQ = range(9)
 
 
-@njit(cache=True, nogil=True)
 def _predict_all(d0: float, v0: float, acts: np.ndarray, horizon: int, p: np.ndarray,
                  traj_d: np.ndarray, own: np.ndarray) -> None:
     """Fill traj_d[a, k] (distance at tau = t+1+k) and own[a] (weighted speed + effort cost)."""
@@ -48,7 +54,9 @@ def _predict_all(d0: float, v0: float, acts: np.ndarray, horizon: int, p: np.nda
         own[a] = p[_TH_S] * js + p[_TH_E] * je
 
 
-@njit(cache=True, nogil=True)
+_predict_all = _compile(_predict_all)
+
+
 def _collision_bounded(d1: np.ndarray, d2: np.ndarray, horizon: int, p: np.ndarray,
                        base: float, bound: float) -> float:
     """C of eq. (6) for one pair of trajectories, or +inf once ``base + th_c*C`` must exceed ``bound``.
@@ -78,7 +86,9 @@ def _collision_bounded(d1: np.ndarray, d2: np.ndarray, horizon: int, p: np.ndarr
     return total
 
 
-@njit(cache=True, nogil=True)
+_collision_bounded = _compile(_collision_bounded)
+
+
 def nash_kernel(d_e: float, v_e: float, d_o: float, v_o: float, p: np.ndarray,
                 acts: np.ndarray, horizon: int) -> tuple[int, int, float]:
     """Minimise the exact potential; returns (ego index, other index, potential)."""
@@ -112,7 +122,9 @@ def nash_kernel(d_e: float, v_e: float, d_o: float, v_o: float, p: np.ndarray,
     return best_i, best_j, best
 
 
-@njit(cache=True, nogil=True)
+nash_kernel = _compile(nash_kernel)
+
+
 def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.ndarray,
                        acts: np.ndarray, horizon: int) -> tuple[int, int, float]:
     """Strong Stackelberg equilibrium; returns (leader index, follower index, leader cost)."""
@@ -170,8 +182,9 @@ def stackelberg_kernel(d_l: float, v_l: float, d_f: float, v_f: float, p: np.nda
     return best_l, best_f, best_jl
 
 
+stackelberg_kernel = _compile(stackelberg_kernel)
 
-@njit(cache=True, nogil=True)
+
 def free_kernel(d0: float, v0: float, p: np.ndarray, acts: np.ndarray, horizon: int) -> int:
     """Index of the first action minimising the own cost alone (no other player)."""
     n = acts.shape[0]
@@ -183,3 +196,6 @@ def free_kernel(d0: float, v0: float, p: np.ndarray, acts: np.ndarray, horizon: 
         if own[a] < own[best]:
             best = a
     return best
+
+
+free_kernel = _compile(free_kernel)

@@ -36,9 +36,8 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
-from numba import njit
 
-from gt_plugin.game.kernels import nash_kernel, stackelberg_kernel
+from gt_plugin.game.kernels import _compile, nash_kernel, stackelberg_kernel
 from gt_plugin.game.params import TANH_SATURATION, GameParams
 
 __all__ = ["PairConflict", "NSolution", "solve_nash_n", "solve_stackelberg_n", "MAX_PASSES"]
@@ -97,7 +96,6 @@ class NSolution:
         return self.actions_mps2[0]
 
 
-@njit(cache=True, nogil=True)
 def _own_costs(v: np.ndarray, acts: np.ndarray, horizon: int, p: np.ndarray) -> np.ndarray:
     """own[i, a]: weighted speed and effort cost of player i holding action a."""
     n_pl = v.shape[0]
@@ -120,7 +118,9 @@ def _own_costs(v: np.ndarray, acts: np.ndarray, horizon: int, p: np.ndarray) -> 
     return own
 
 
-@njit(cache=True, nogil=True)
+_own_costs = _compile(_own_costs)
+
+
 def _trajectories(v0: float, d0: float, acts: np.ndarray, horizon: int, dt: float) -> np.ndarray:
     """traj[a, k]: distance to a conflict point at tau = t+1+k under action a (eqs. 1-2)."""
     n = acts.shape[0]
@@ -136,7 +136,9 @@ def _trajectories(v0: float, d0: float, acts: np.ndarray, horizon: int, dt: floa
     return tr
 
 
-@njit(cache=True, nogil=True)
+_trajectories = _compile(_trajectories)
+
+
 def _pair_term(x1: np.ndarray, x2: np.ndarray, horizon: int, cos: float, beta: float,
                ds: float) -> float:
     """C of eq. (6) for one pair of trajectories (terms exactly 0.0 far apart are skipped)."""
@@ -153,7 +155,9 @@ def _pair_term(x1: np.ndarray, x2: np.ndarray, horizon: int, cos: float, beta: f
     return total
 
 
-@njit(cache=True, nogil=True)
+_pair_term = _compile(_pair_term)
+
+
 def _term(table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarray,
           dsafe: np.ndarray, q: int, a: int, b: int, horizon: int, beta: float) -> float:
     c = table[q, a, b]
@@ -163,7 +167,9 @@ def _term(table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarra
     return c
 
 
-@njit(cache=True, nogil=True)
+_term = _compile(_term)
+
+
 def _player_coll(i: int, a: int, u: np.ndarray, pi: np.ndarray, pj: np.ndarray,
                  table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarray,
                  dsafe: np.ndarray, horizon: int, beta: float) -> float:
@@ -177,7 +183,9 @@ def _player_coll(i: int, a: int, u: np.ndarray, pi: np.ndarray, pj: np.ndarray,
     return total
 
 
-@njit(cache=True, nogil=True)
+_player_coll = _compile(_player_coll)
+
+
 def _potential(u: np.ndarray, own: np.ndarray, pi: np.ndarray, pj: np.ndarray,
                table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarray,
                dsafe: np.ndarray, horizon: int, beta: float, th_c: float) -> float:
@@ -190,7 +198,9 @@ def _potential(u: np.ndarray, own: np.ndarray, pi: np.ndarray, pj: np.ndarray,
     return f + th_c * c
 
 
-@njit(cache=True, nogil=True)
+_potential = _compile(_potential)
+
+
 def _br_dynamics(u: np.ndarray, movers: np.ndarray, own: np.ndarray, pi: np.ndarray,
                  pj: np.ndarray, table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray,
                  cosv: np.ndarray, dsafe: np.ndarray, horizon: int, beta: float, th_c: float,
@@ -240,7 +250,9 @@ def _br_dynamics(u: np.ndarray, movers: np.ndarray, own: np.ndarray, pi: np.ndar
     return False
 
 
-@njit(cache=True, nogil=True)
+_br_dynamics = _compile(_br_dynamics)
+
+
 def _pair_of(i: int, k: int, a: int, u: np.ndarray, pi: np.ndarray, pj: np.ndarray,
              table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarray,
              dsafe: np.ndarray, horizon: int, beta: float) -> float:
@@ -253,7 +265,9 @@ def _pair_of(i: int, k: int, a: int, u: np.ndarray, pi: np.ndarray, pj: np.ndarr
     return 0.0
 
 
-@njit(cache=True, nogil=True)
+_pair_of = _compile(_pair_of)
+
+
 def _ego_best(u: np.ndarray, own: np.ndarray, pi: np.ndarray, pj: np.ndarray,
               table: np.ndarray, tr_i: np.ndarray, tr_j: np.ndarray, cosv: np.ndarray,
               dsafe: np.ndarray, horizon: int, beta: float, th_c: float) -> int:
@@ -273,7 +287,9 @@ def _ego_best(u: np.ndarray, own: np.ndarray, pi: np.ndarray, pj: np.ndarray,
     return best
 
 
-@njit(cache=True, nogil=True)
+_ego_best = _compile(_ego_best)
+
+
 def _setup(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.ndarray, dj: np.ndarray,
            acts: np.ndarray, horizon: int, p: np.ndarray):
     n = acts.shape[0]
@@ -295,7 +311,9 @@ def _setup(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.ndarray, dj: np
     return own, tr_i, tr_j, table, u
 
 
-@njit(cache=True, nogil=True)
+_setup = _compile(_setup)
+
+
 def nash_n_kernel(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.ndarray,
                   dj: np.ndarray, cosv: np.ndarray, dsafe: np.ndarray, p: np.ndarray,
                   acts: np.ndarray, horizon: int, max_passes: int):
@@ -308,7 +326,9 @@ def nash_n_kernel(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.ndarray,
     return u, f, ok
 
 
-@njit(cache=True, nogil=True)
+nash_n_kernel = _compile(nash_n_kernel)
+
+
 def stackelberg_n_kernel(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.ndarray,
                          dj: np.ndarray, cosv: np.ndarray, dsafe: np.ndarray, p: np.ndarray,
                          acts: np.ndarray, horizon: int, ego_is_leader: bool, max_passes: int):
@@ -373,6 +393,9 @@ def stackelberg_n_kernel(v: np.ndarray, pi: np.ndarray, pj: np.ndarray, di: np.n
     c = own[0, u[0]] + th_c * _player_coll(0, u[0], u, pi, pj, table, tr_i, tr_j, cosv, dsafe,
                                            horizon, beta)
     return u, c, ok
+
+
+stackelberg_n_kernel = _compile(stackelberg_n_kernel)
 
 
 def _arrays(speeds: Sequence[float], conflicts: Sequence[PairConflict], params: GameParams):
