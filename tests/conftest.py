@@ -8,11 +8,19 @@ from types import ModuleType
 from typing import Iterator, NamedTuple
 
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, settings
 
-# Deterministic property runs in CI; the "ci" profile is loaded by default.
+# Mutation testing (docs/mutation.md) runs these tests inside mutmut's own process.
+UNDER_MUTMUT = "mutmut" in sys.modules
+
+# Deterministic property runs in CI; the "ci" profile is loaded by default. Under mutation testing
+# without the example database (a failure found on one mutant is not replayed on the next: every
+# mutant meets the examples a clean run meets) and without shrinking (a mutant is killed by its
+# first failing example; making it minimal would cost seconds a mutant and change no verdict).
+MUTATION = {"database": None, "phases": (Phase.explicit, Phase.reuse, Phase.generate, Phase.target)}
 settings.register_profile("ci", derandomize=True, deadline=None,
-                          suppress_health_check=[HealthCheck.too_slow])
+                          suppress_health_check=[HealthCheck.too_slow],
+                          **(MUTATION if UNDER_MUTMUT else {}))
 settings.load_profile("ci")
 
 

@@ -1,0 +1,54 @@
+"""Mutation testing of one package against the unit tests that mirror it (``docs/mutation.md``).
+
+    python -m tests.mutation game|control|geometry [run [MUTANT ...] | results | show MUTANT | ...]
+
+mutmut (from PyPI, the version ``docs/mutation.md`` gives) reads its settings from
+``[tool.mutmut]`` in pyproject.toml; this sets the three that differ by package, then hands the
+rest of the command line to mutmut's own: the files it mutates (``gt_plugin/<package>/``), the
+tests it runs (``tests/unit/<package>/``) and the folder of its mutants and verdicts
+(``mutants/<package>/``, so each package keeps its own). ``game`` runs with numba's compiler off
+(``NUMBA_DISABLE_JIT=1``): its kernels are what is mutated, as the plain Python they are written
+in. ``control`` and ``geometry`` leave the game unmutated, so its kernels stay compiled and their
+tests run at full speed. The process lowers its own priority to nice 19, and ``run`` uses one
+worker unless ``--max-children`` says otherwise.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+PACKAGES = ("game", "control", "geometry")
+
+
+def configure(package: str) -> None:
+    """Narrow the ``[tool.mutmut]`` settings to one package (before mutmut's command runs)."""
+    from mutmut.configuration import config
+
+    cfg = config()
+    cfg.only_mutate = [f"gt_plugin/{package}/*"]
+    cfg.pytest_add_cli_args_test_selection = [f"tests/unit/{package}"]
+    cfg.mutants_dir = Path("mutants") / package
+    root = Path.cwd().resolve()
+    cfg.resolved_mutated_source_paths = [(root / cfg.mutants_dir / p).resolve()
+                                         for p in cfg.source_paths]
+
+
+def main(argv: list[str]) -> None:
+    if not argv or argv[0] not in PACKAGES:
+        sys.exit(f"usage: python -m tests.mutation {{{'|'.join(PACKAGES)}}} [mutmut command]")
+    package, command = argv[0], argv[1:] or ["run"]
+    if package == "game":
+        os.environ["NUMBA_DISABLE_JIT"] = "1"  # before anything imports numba
+    os.nice(max(19 - os.nice(0), 0))
+    if command[0] == "run" and not any(a.startswith("--max-children") for a in command):
+        command = ["run", "--max-children", "1", *command[1:]]
+    configure(package)
+    from mutmut.__main__ import cli
+
+    cli(command, prog_name=f"python -m tests.mutation {package}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
