@@ -1,8 +1,12 @@
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from gt_plugin.game import PARAM_FIELDS, GameParams
+from gt_plugin.game import PARAM_FIELDS, GameParams, VehicleState
+from gt_plugin.game.model import collision_cost, predict
+from tests.unit.strategies import params
 
 
 def test_required_field_names_and_paper_values():
@@ -46,3 +50,55 @@ def test_frozen_and_hashable():
     assert hash(p) == hash(GameParams(actions_mps2=(-1.0, 0.0, 1.0)))
     with pytest.raises(AttributeError):
         p.beta = 3.0  # type: ignore[misc]
+
+
+@settings(max_examples=200)
+@given(params(), st.floats(min_value=0.0, max_value=0.8))
+def test_reach_is_the_farthest_advance_the_model_predicts(p, v):
+    """``reach_m``: the advance over the horizon under the largest action (eqs. 1-2, ``predict``),
+    and no action advances farther."""
+    def advance(u: float) -> float:
+        return -predict(VehicleState(0.0, v), u, p)[-1][0]
+
+    assert all(advance(u) <= p.reach_m(v) * (1 + 1e-12) + 1e-12 for u in p.actions_mps2)
+    assert math.isclose(p.reach_m(v), advance(max(p.actions_mps2[-1], 0.0)), rel_tol=1e-9,
+                        abs_tol=1e-12)
+
+
+def test_reach_with_only_braking_actions_is_the_cruise():
+    p = GameParams(actions_mps2=(-1.0, -0.5))
+    cruise = -predict(VehicleState(0.0, 0.4), 0.0, p)[-1][0]  # 0.4 m/s for 1.5 s
+    assert math.isclose(p.reach_m(0.4), cruise) and math.isclose(cruise, 0.6)
+
+
+def _term(p: GameParams, d_safe: float, separation: float) -> float:
+    """One step's collision term of eq. (6) at a separation."""
+    return math.tanh(p.beta * (d_safe - separation)) + 1.0
+
+
+@settings(max_examples=200)
+@given(params(), st.one_of(st.none(), st.floats(min_value=0.1, max_value=0.8)))
+def test_collision_range_is_where_the_collision_term_vanishes(p, d_safe):
+    """Beyond ``collision_range_m`` the term is exactly 0; 5 / beta inside it, it is not yet."""
+    far = p.collision_range_m(d_safe)
+    ds = p.d_safe_m if d_safe is None else d_safe
+    assert _term(p, ds, far) == 0.0 and _term(p, ds, 2 * far) == 0.0
+    assert _term(p, ds, far - 5.0 / p.beta) > 0.0
+    if d_safe is not None:  # the pair's own safety distance, not the game's
+        assert math.isclose(far - p.collision_range_m(), d_safe - p.d_safe_m, abs_tol=1e-12)
+
+
+@settings(max_examples=200)
+@given(params())
+def test_a_vehicle_at_rest_beyond_the_interaction_range_is_in_no_game(p):
+    """``interaction_range_m``: a vehicle at rest that far from a conflict point cannot bring
+    the collision term (eq. 6) above 0 against one standing at the point, whatever it does; 5 /
+    beta nearer, its largest action can."""
+    at_point = predict(VehicleState(0.0, 0.0), 0.0, p)
+    far = p.interaction_range_m()
+
+    def cost(d: float, u: float) -> float:
+        return collision_cost(predict(VehicleState(d, 0.0), u, p), at_point, p)
+
+    assert all(cost(far, u) == 0.0 for u in p.actions_mps2)
+    assert cost(far - 5.0 / p.beta, p.actions_mps2[-1]) > 0.0
