@@ -185,3 +185,27 @@ def test_the_pass_cap_falls_back_to_the_lowest_potential_visited():
     free = solve_nash_n(speeds, [], GameParams())  # everybody's own-cost optimum: the start
     assert capped.value <= reference_potential_n(speeds, conflicts, GameParams(),
                                                  list(free.indices))
+
+
+@settings(max_examples=150)
+@given(games(), small_params(), st.integers(1, 2), st.booleans())
+def test_stackelberg_n_under_a_pass_cap_is_the_literal_hierarchy(game, p, cap, leader):
+    """With one or two passes allowed (often too few), the same profile, cost and convergence
+    flag as the literal hierarchy under the same cap."""
+    speeds, conflicts = game
+    sol = solve_stackelberg_n(speeds, conflicts, p, leader, max_passes=cap)
+    ref, cost, ok, _ = reference_stackelberg_n(speeds, conflicts, p, leader, max_passes=cap)
+    assert sol.indices == ref and sol.converged == ok
+    assert math.isclose(sol.value, cost, rel_tol=TOL, abs_tol=TOL)
+
+
+def test_some_games_need_more_than_a_pass():
+    """The premise of the test above: the cap binds in some of its games, for either role."""
+    speeds = [0.3, 0.3, 0.3, 0.3]
+    conflicts = [PairConflict(i, j, 0.6, 0.6, math.pi / 2) for i in range(4)
+                 for j in range(i + 1, 4)]
+    for leader in (True, False):
+        assert solve_stackelberg_n(speeds, conflicts, GameParams(), leader).converged
+        capped = solve_stackelberg_n(speeds, conflicts, GameParams(), leader, max_passes=1)
+        assert not capped.converged
+        assert not reference_stackelberg_n(speeds, conflicts, GameParams(), leader, 1)[2]
