@@ -163,7 +163,8 @@ def test_stackelberg_roles_and_who_leads():
     # with several partners it leads only if it leads each of them
     qs = [q, q._replace(vehicle_id="d", ego_distance_m=0.8)]
     speeds = [0.2, 0.2, 0.2]
-    conflicts = [PairConflict(0, 1, 0.6, 0.6, math.pi / 2), PairConflict(0, 2, 0.8, 0.6, math.pi / 2)]
+    conflicts = [PairConflict(0, 1, 0.6, 0.6, math.pi / 2),
+                 PairConflict(0, 2, 0.8, 0.6, math.pi / 2)]
     for ego_id, leads in (("a", True), ("c", False)):
         assert auto.decide(me, qs, ego_id=ego_id) == \
             solve_stackelberg_n(speeds, conflicts, P, leads).ego_accel_mps2
