@@ -1,0 +1,186 @@
+"""The ``safe`` policy's rules one at a time, each on a hand-made draft: what the module
+docstrings of ``policy.py`` and ``safe.py`` say each one does, with the numbers worked out from
+the kinematics they state (world units: 4 m x 2 m cars, 10 world metres per QCar metre)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from gt_plugin.control import EgoView, Encounter, NashController, Uncertainty, make_policy
+from gt_plugin.control.policy import (CLEARED, PARTNER, Candidate, Draft, FollowDiverging,
+                                      controller_angle)
+from gt_plugin.control.safe import (COMFORT_DECEL_MPS2, HEADWAY_S, WORLD_YIELDS, GiveWay,
+                                    InflateSafety, KeepClear, PredictReports, WorldYields,
+                                    world_yields)
+from gt_plugin.game import GameParams
+
+P = GameParams()
+K = 10.0
+L, W = 4.0, 2.0
+
+
+def _enc(oid: str, d_me: float, d_other: float, v_other: float = 0.0, **kw) -> Encounter:
+    return Encounter(oid, d_me, d_other, v_other, math.pi / 2, L, W, **kw)
+
+
+def _view(speed: float, *encounters: Encounter, **kw) -> EgoView:
+    return EgoView("a", speed, L, W, K, 10.0, 8.0, tuple(encounters), time_s=0.0, **kw)
+
+
+def _draft(accel: float, *candidates: Candidate) -> Draft:
+    d = Draft()
+    d.candidates.extend(candidates)
+    d.accel_mps2 = accel
+    return d
+
+
+def test_predict_reports_moves_each_partner_on_by_its_reports_age():
+    view = _view(5.0, uncertainty=Uncertainty(latency_s=0.2))
+    moving, gone = _enc("b", 10.0, 20.0, 8.0), _enc("c", 10.0, 20.0, 8.0)
+    draft = _draft(0.0, Candidate(moving, None), Candidate(gone, None, CLEARED))
+    PredictReports().apply(view, draft)
+    played, left = draft.candidates
+    assert played.game.other_distance_m == pytest.approx(20.0 - 8.0 * 0.2)
+    assert played.seen == moving and played.game._replace(other_distance_m=20.0) == moving
+    assert left.game == gone  # not a partner: nothing to predict
+    fresh = _draft(0.0, Candidate(moving, None))
+    PredictReports().apply(_view(5.0), fresh)  # reports of no age
+    assert fresh.candidates[0].game == moving
+
+
+def test_inflate_safety_grows_each_partners_safety_distance_by_both_bounds():
+    unc = Uncertainty(own_position_m=0.3, other_position_m=0.5)
+    own, default, gone = Candidate(_enc("b", 10, 10), 0.6), Candidate(_enc("c", 10, 10), None), \
+        Candidate(_enc("d", 10, 10), 0.6, CLEARED)
+    draft = _draft(0.0, own, default, gone)
+    InflateSafety(P).apply(_view(5.0, uncertainty=unc), draft)
+    grow = (0.3 + 0.5) / K  # world metres to the controller's
+    assert own.d_safe_m == pytest.approx(0.6 + grow, abs=1e-9)
+    assert default.d_safe_m == pytest.approx(P.d_safe_m + grow, abs=1e-9)
+    assert gone.d_safe_m == 0.6
+    exact = Candidate(_enc("b", 10, 10), None)
+    InflateSafety(P).apply(_view(5.0), _draft(0.0, exact))
+    assert exact.d_safe_m is None  # exact states: the game's own
+
+
+def _minor_driver(d_other: float, v_other: float, **kw) -> Encounter:
+    """A SUMO driver on a minor link, the ego on the major one."""
+    base = dict(other_major=False, ego_major=True, other_is_game=False, other_keeps_rules=True)
+    base.update(kw)
+    return _enc("m", 10.0, d_other, v_other, **base)
+
+
+def test_a_world_driver_that_must_give_way_and_can_stop_comfortably_will():
+    v = 10.0
+    # its front is (L + W) / 2 ahead of its centre; it stops in v^2 / (2 * 4.5) plus a metre
+    edge = (L + W) / 2 + v * v / (2 * COMFORT_DECEL_MPS2) + 1.0
+    view = _view(5.0)
+    assert world_yields(view, _minor_driver(edge + 0.01, v))
+    assert not world_yields(view, _minor_driver(edge - 0.01, v))
+    for kw in ({"other_keeps_rules": False}, {"other_inside": True}, {"ego_major": False},
+               {"ego_major": None}, {"other_major": True}):
+        assert not world_yields(view, _minor_driver(edge + 5.0, v, **kw)), kw
+    yields, plays = _minor_driver(edge + 0.01, v), _minor_driver(edge - 0.01, v)
+    draft = _draft(0.0, Candidate(yields, None), Candidate(plays, None))
+    WorldYields().apply(view, draft)
+    assert [c.status for c in draft.candidates] == [WORLD_YIELDS, PARTNER]
+
+
+def test_follow_diverging_stops_a_metre_short_of_the_vehicle_ahead():
+    v, gap = 10.0, 26.0
+    draft = _draft(3.0)
+    FollowDiverging().apply(_view(v, diverging_gap_m=gap), draft)
+    assert draft.accel_mps2 == pytest.approx(-v * v / (2 * (gap - 1.0)))  # -2 m/s^2
+    slow = _draft(-3.0)
+    FollowDiverging().apply(_view(v, diverging_gap_m=gap), slow)
+    assert slow.accel_mps2 == -3.0  # it brakes harder already
+    too_close = _draft(3.0)
+    FollowDiverging().apply(_view(v, diverging_gap_m=1.0), too_close)
+    assert too_close.accel_mps2 == -8.0  # no room left: its full deceleration
+    free = _draft(3.0)
+    FollowDiverging().apply(_view(v), free)
+    assert free.accel_mps2 == 3.0 and free.note == ""
+
+
+def test_keep_clear_stops_before_a_junction_whose_exit_is_full():
+    v = 10.0
+    junction = 27.0  # its centre 27 m out: its front 25 m, and it stops half a metre short
+    draft = _draft(2.0)
+    KeepClear().apply(_view(v, junction_ahead_m=junction, exit_room_m=1.0), draft)
+    assert draft.accel_mps2 == pytest.approx(-v * v / (2 * (junction - L / 2 - 0.5)))
+    assert draft.note == "keep clear"
+    room = _draft(2.0)
+    KeepClear().apply(_view(v, junction_ahead_m=junction, exit_room_m=L), room)  # room for it
+    assert room.accel_mps2 == 2.0 and room.note == ""
+    braking = _draft(-5.0)
+    KeepClear().apply(_view(v, junction_ahead_m=junction, exit_room_m=1.0), braking)
+    assert braking.accel_mps2 == -5.0 and braking.note == ""  # it stops sooner already
+    # too late to stop before it at 8 m/s^2 (10 m/s needs 6.25 m): it goes through
+    late = _draft(2.0)
+    KeepClear().apply(_view(v, junction_ahead_m=L / 2 + 5.0, exit_room_m=1.0), late)
+    assert late.accel_mps2 == 2.0 and late.note == ""
+    # at the junction already (its front within half a metre): stop there, as hard as it can
+    there = _draft(2.0)
+    KeepClear().apply(_view(v, junction_ahead_m=L / 2 + 0.3, exit_room_m=1.0), there)
+    assert there.accel_mps2 == -8.0 and there.note == "keep clear"
+    for ahead in (0.0, math.inf):  # inside one, or none ahead
+        d = _draft(2.0)
+        KeepClear().apply(_view(v, junction_ahead_m=ahead, exit_room_m=1.0), d)
+        assert d.accel_mps2 == 2.0
+
+
+def _major_driver(d_me: float, d_other: float, v_other: float, **kw) -> Encounter:
+    """A SUMO driver with right of way: its link major, the ego's minor."""
+    base = dict(other_major=True, ego_major=False, other_is_game=False, other_keeps_rules=True)
+    base.update(kw)
+    return _enc("m", d_me, d_other, v_other, **base)
+
+
+def test_give_way_to_a_driver_with_right_of_way_that_arrives_before_the_ego_has_cleared():
+    v, d_me = 5.0, 20.0
+    clear = (L + W) / 2  # either one's centre this far past the point: clear of the other
+    a_max = 10.0  # the view's accel (below the game's largest action, 10 QCar-m/s^2 * K)
+    # the ego, at full throttle, clears in t_me; it needs the driver HEADWAY_S later than that
+    t_me = (-v + math.sqrt(v * v + 2 * a_max * (d_me + clear))) / a_max
+    v_o = 10.0
+    gap = clear + v_o * (t_me + HEADWAY_S)  # the driver's distance that leaves just the headway
+    stop = -v * v / (2 * (d_me - clear - L / 2 - 0.5))  # short of the conflict, half a metre
+    draft = _draft(2.0, Candidate(_major_driver(d_me, gap - 1.0, v_o), None))
+    GiveWay().apply(_view(v, *[c.seen for c in draft.candidates]), draft)
+    assert draft.accel_mps2 == pytest.approx(stop) and draft.note == "give way"
+    for accepted in (_major_driver(d_me, gap + 1.0, v_o),  # a gap it takes
+                     _major_driver(d_me, gap - 1.0, v_o, other_keeps_rules=False),
+                     _major_driver(d_me, gap - 1.0, v_o, other_major=False),
+                     _major_driver(d_me, gap - 1.0, v_o, ego_inside=True),
+                     _major_driver(-4.0, gap - 1.0, v_o)):  # the ego has cleared it
+        d = _draft(2.0)
+        GiveWay().apply(_view(v, accepted), d)
+        assert d.accel_mps2 == 2.0 and d.note == "", accepted
+    # inside the junction while the ego is not: it has right of way whatever the links say
+    inside = _major_driver(d_me, gap - 1.0, v_o, other_major=False, other_inside=True)
+    d = _draft(2.0)
+    GiveWay().apply(_view(v, inside), d)
+    assert d.accel_mps2 == pytest.approx(stop)
+    # too close to stop short of it at 8 m/s^2: no give-way, the filter's business
+    d = _draft(2.0)
+    GiveWay().apply(_view(v, _major_driver(clear + L / 2 + 1.0, 3.0, v_o)), d)
+    assert d.note == ""
+
+
+def test_angles_stay_inside_the_games_range_at_a_microradian():
+    for angle in (-1.0, 0.0, 1e-5, 1.0, 1.23456789, math.pi - 1e-5, math.pi, 4.0):
+        a = controller_angle(angle)
+        GameParams(crossing_angle_rad=a)  # a valid game at that angle
+        assert round(a, 6) == a and 0.0099 < a < math.pi - 0.0099
+        assert abs(a - min(max(angle, 0.01), math.pi - 0.01)) <= 5e-7
+
+
+def test_the_safe_policy_adds_its_rules_around_the_papers():
+    names = [r.name for r in make_policy("safe", NashController(P)).rules]
+    paper = [r.name for r in make_policy("paper", NashController(P)).rules]
+    assert [n for n in names if n in paper] == paper  # the paper's, in their order
+    assert names == ["select partners", "the world yields", "predict reports", "inflate safety",
+                     "within reach", "break deadlocks", "play the game", "hold", "limits",
+                     "follow diverging", "keep clear", "give way", "safety filter"]
