@@ -1,6 +1,7 @@
 """Mutation testing of one package against the unit tests that mirror it (``docs/mutation.md``).
 
     python -m tests.mutation game|control|geometry [run [MUTANT ...] | results | show MUTANT | ...]
+    python -m tests.mutation game|control|geometry survivors   # each survivor's changed lines
 
 mutmut (from PyPI, the version ``docs/mutation.md`` gives) reads its settings from
 ``[tool.mutmut]`` in pyproject.toml; this sets the three that differ by package, then hands the
@@ -30,9 +31,30 @@ def configure(package: str) -> None:
     cfg.only_mutate = [f"gt_plugin/{package}/*"]
     cfg.pytest_add_cli_args_test_selection = [f"tests/unit/{package}"]
     cfg.mutants_dir = Path("mutants") / package
+    cfg.debug = os.environ.get("MUTMUT_DEBUG") == "1"
     root = Path.cwd().resolve()
     cfg.resolved_mutated_source_paths = [(root / cfg.mutants_dir / p).resolve()
                                          for p in cfg.source_paths]
+
+
+def print_survivors() -> None:
+    """Print every surviving mutant of the configured package with the lines it changes."""
+    from mutmut.__main__ import SourceFileMutationData, walk_mutatable_files
+    from mutmut.mutation.diff_apply import get_diff_for_mutant
+    from mutmut.stats import status_by_exit_code
+
+    for path in walk_mutatable_files():
+        data = SourceFileMutationData(path=path)
+        data.load()
+        for key, code in data.exit_code_by_key.items():
+            status = status_by_exit_code[code]
+            if status == "killed":
+                continue
+            diff = get_diff_for_mutant(key, path=data.path).splitlines()
+            changed = [ln for ln in diff[2:] if ln[:1] in "+-"]
+            print(f"{key}: {status}")
+            for line in changed:
+                print(f"    {line[0]} {line[1:].strip()}")
 
 
 def main(argv: list[str]) -> None:
@@ -45,7 +67,15 @@ def main(argv: list[str]) -> None:
     if command[0] == "run" and not any(a.startswith("--max-children") for a in command):
         command = ["run", "--max-children", "1", *command[1:]]
     configure(package)
+    if command == ["survivors"]:
+        print_survivors()
+        return
     from mutmut.__main__ import cli
+
+    # mutmut runs pytest in this process, in mutants/PACKAGE: the tests package imported to run
+    # this module would shadow that copy's conftest (pytest's ImportPathMismatchError)
+    for name in [m for m in sys.modules if m == "tests" or m.startswith("tests.")]:
+        del sys.modules[name]
 
     cli(command, prog_name=f"python -m tests.mutation {package}")
 

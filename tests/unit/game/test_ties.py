@@ -141,3 +141,52 @@ def test_the_literal_dynamics_stop_where_the_solvers_do():
     apart only after 50 of them)."""
     for f in (reference_nash_n, reference_stackelberg_n):
         assert inspect.signature(f).parameters["max_passes"].default == MAX_PASSES
+
+
+@st.composite
+def saturating_params(draw: st.DrawFn) -> GameParams:
+    """Dyadic games whose collision terms are exact integers too: beta * d_safe = 64, so a
+    pair nearer than 0.7 m (tanh saturated to 1.0) adds exactly 2 a step and one farther than
+    1.36 m exactly 0. Then a player's equal costs can split differently between its partners
+    (2 + 0 against 0 + 2), and the strong Stackelberg tie-breaks decide between them."""
+    return GameParams(
+        dt_s=1.0, horizon_steps=draw(st.integers(1, 3)),
+        theta_effort=draw(st.sampled_from([0.25, 0.5, 1.0])),
+        theta_collision=draw(st.sampled_from([0.125, 0.25, 0.5])), beta=64.0, d_safe_m=1.0,
+        v_desired_mps=1.0,
+        actions_mps2=draw(st.sampled_from([(-0.5, 0.0, 0.5, 1.0), (-1.0, -0.5, 0.0, 0.5, 1.0),
+                                           (-0.5, 0.5)])),
+        crossing_angle_rad=math.pi / 2)
+
+
+@st.composite
+def saturating_games(draw: st.DrawFn) -> tuple[list[float], list[PairConflict]]:
+    n = draw(st.integers(3, 4))
+    speeds = [draw(half_speeds) for _ in range(n)]
+    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    chosen = draw(st.lists(st.sampled_from(pairs), min_size=2, unique=True))
+    conflicts = []
+    for i, j in sorted(chosen):
+        c = PairConflict(i, j, draw(halves), draw(halves), math.pi / 2)
+        conflicts.append(_flipped(c) if draw(st.booleans()) else c)
+    return speeds, conflicts
+
+
+@settings(max_examples=400)
+@given(saturating_games(), saturating_params(), st.sampled_from([1, 2, MAX_PASSES]))
+def test_ties_split_between_partners_are_broken_as_the_literal_dynamics_break_them(game, p, cap):
+    speeds, conflicts = game
+    sol = solve_nash_n(speeds, conflicts, p, cap)
+    assert (sol.indices, sol.value, sol.converged) == reference_nash_n(speeds, conflicts, p, cap)
+    for leader in (True, False):
+        sol = solve_stackelberg_n(speeds, conflicts, p, leader, cap)
+        ref, cost, ok, _ = reference_stackelberg_n(speeds, conflicts, p, leader, cap)
+        assert (sol.indices, sol.converged, sol.value) == (ref, ok, cost)
+
+
+def test_saturated_terms_are_exact():
+    """The premise: 0.5 m apart the term is exactly 2, 1.5 m apart exactly 0."""
+    p = GameParams(
+        dt_s=1.0, horizon_steps=1, beta=64.0, d_safe_m=1.0, v_desired_mps=1.0)
+    assert math.tanh(p.beta * (p.d_safe_m - 0.5)) + 1.0 == 2.0
+    assert p.collision_range_m() < 1.5
