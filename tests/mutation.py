@@ -2,6 +2,7 @@
 
     python -m tests.mutation game|control|geometry [run [MUTANT ...] | results | show MUTANT | ...]
     python -m tests.mutation game|control|geometry survivors   # each survivor's changed lines
+    python -m tests.mutation game|control|geometry counts      # mutants by verdict, kill rate
 
 mutmut (from PyPI, the version ``docs/mutation.md`` gives) reads its settings from
 ``[tool.mutmut]`` in pyproject.toml; this sets the three that differ by package, then hands the
@@ -57,6 +58,24 @@ def print_survivors() -> None:
                 print(f"    {line[0]} {line[1:].strip()}")
 
 
+def print_counts() -> None:
+    """Print the configured package's mutants by verdict and the share killed."""
+    from collections import Counter
+
+    from mutmut.__main__ import SourceFileMutationData, walk_mutatable_files
+    from mutmut.stats import status_by_exit_code
+
+    verdicts: Counter[str] = Counter()
+    for path in walk_mutatable_files():
+        data = SourceFileMutationData(path=path)
+        data.load()
+        verdicts.update(status_by_exit_code[c] for c in data.exit_code_by_key.values())
+    total = sum(verdicts.values())
+    print(f"mutants {total}: " + ", ".join(f"{k} {v}" for k, v in sorted(verdicts.items())))
+    if total:
+        print(f"killed {verdicts['killed'] / total:.1%}")
+
+
 def main(argv: list[str]) -> None:
     if not argv or argv[0] not in PACKAGES:
         sys.exit(f"usage: python -m tests.mutation {{{'|'.join(PACKAGES)}}} [mutmut command]")
@@ -69,6 +88,9 @@ def main(argv: list[str]) -> None:
     configure(package)
     if command == ["survivors"]:
         print_survivors()
+        return
+    if command == ["counts"]:
+        print_counts()
         return
     from mutmut.__main__ import cli
 

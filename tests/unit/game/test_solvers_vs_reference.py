@@ -1,5 +1,7 @@
 """The compiled solvers return the literal Algorithms' actions (hypothesis, thousands of states)."""
 
+import sys
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -8,11 +10,15 @@ from gt_plugin.game import (GameParams, VehicleState, nash_action, reference_nas
 from gt_plugin.game.model import player_cost
 from tests.unit.strategies import params, states
 
+# 2,500 examples of the paper's own game; a tenth under mutation testing (docs/mutation.md), where
+# the kernels run as plain Python and the full count costs a surviving mutant a quarter of an hour.
+DEFAULT_GAME_EXAMPLES = 250 if "mutmut" in sys.modules else 2500
+
 # The kernels use the same libm tanh in the same order as the reference: actions and values must
 # agree exactly, ties included.
 
 
-@settings(max_examples=2500)
+@settings(max_examples=DEFAULT_GAME_EXAMPLES)
 @given(states, states)
 def test_nash_matches_reference_default_game(ego, other):
     _check_nash(ego, other, GameParams())
@@ -24,7 +30,7 @@ def test_nash_matches_reference_random_games(p, ego, other):
     _check_nash(ego, other, p)
 
 
-@settings(max_examples=2500)
+@settings(max_examples=DEFAULT_GAME_EXAMPLES)
 @given(states, states, st.booleans())
 def test_stackelberg_matches_reference_default_game(ego, other, leader):
     _check_stackelberg(ego, other, GameParams(), leader)
