@@ -84,19 +84,29 @@ def test_long_thin_bodies_side_by_side_and_end_to_end(angle):
         assert footprints_overlap((0.0, 0.0, angle), b, other, b) is overlaps, offset
 
 
+def test_touching_counts_as_overlap():
+    """The docstring: touching edges (exactly, axis-aligned) overlap; a hair apart they do not."""
+    b = Body(2.0, 1.0)
+    for other, overlaps in (((2.0, 0.0, 0.0), True), ((-2.0, 0.0, 0.0), True),
+                            ((0.0, 1.0, 0.0), True), ((0.0, -1.0, 0.0), True),
+                            ((2.0 + 1e-9, 0.0, 0.0), False), ((0.0, -1.0 - 1e-9, 0.0), False)):
+        assert footprints_overlap((0.0, 0.0, 0.0), b, other, b) is overlaps, other
+        assert footprints_overlap(other, b, (0.0, 0.0, 0.0), b) is overlaps, other
+
+
 class Crossing(HandMadeLanes):
     """Two straight approaches through one junction at a given angle, internal lanes of a given
     length (shorter than a metre too)."""
 
-    def __init__(self, angle: float, inner_m: float) -> None:
+    def __init__(self, angle: float, inner_m: float, turn: float = 0.0) -> None:
         h = inner_m / 2
         d = cmath.exp(1j * angle)
+        r = cmath.exp(1j * turn)  # the whole crossing turned: neither path along an axis
 
         def pt(z: complex) -> tuple[float, float]:
-            return (z.real, z.imag)
+            return ((r * z).real, (r * z).imag)
 
-        self.shape = {"a_in": [(-50.0, 0.0), (-h, 0.0)], ":a": [(-h, 0.0), (h, 0.0)],
-                      "a_out": [(h, 0.0), (50.0, 0.0)],
+        self.shape = {"a_in": [pt(-50), pt(-h)], ":a": [pt(-h), pt(h)], "a_out": [pt(h), pt(50)],
                       "b_in": [pt(-50 * d), pt(-h * d)], ":b": [pt(-h * d), pt(h * d)],
                       "b_out": [pt(h * d), pt(50 * d)]}
         self.links = {"a_in": [("a_out", ":a")], "b_in": [("b_out", ":b")],
@@ -104,15 +114,16 @@ class Crossing(HandMadeLanes):
 
 
 @settings(max_examples=200)
-@given(st.floats(0.2, math.pi - 0.2), st.sampled_from([0.3, 0.8, 1.0, 2.5, 9.0]))
-def test_a_crossing_is_found_at_its_angle_whatever_the_internal_lanes_length(angle, inner):
-    lanes = Crossing(angle, inner)
+@given(st.floats(0.2, math.pi - 0.2), st.sampled_from([0.3, 0.8, 1.0, 2.5, 9.0]),
+       st.floats(-math.pi, math.pi))
+def test_a_crossing_is_found_at_its_angle_whatever_the_internal_lanes_length(angle, inner, turn):
+    lanes = Crossing(angle, inner, turn)
     a = build_path(lanes, "a_in", ["a_in", "a_out"])
     b = build_path(lanes, "b_in", ["b_in", "b_out"])
     c = find_conflict(a, b)
     assert c is not None
     assert c.angle_rad == pytest.approx(angle, abs=1e-9)
-    assert c.point == pytest.approx((0.0, 0.0), abs=1e-9)
+    assert c.point == pytest.approx((0.0, 0.0), abs=1e-7)
     approach = 50.0 - inner / 2
     assert c.s_a == pytest.approx(approach + inner / 2) and c.s_b == pytest.approx(c.s_a)
 

@@ -138,3 +138,23 @@ def test_passages_ahead_within_reach_and_not_yet_left_by_more_than_behind():
     # left the first by exactly `behind`: still in it; by more: not
     assert [p.s_start_m for p in passages_ahead(ps, 17.0, 20.0, 2.0)] == [10.0, 30.0]
     assert [p.s_start_m for p in passages_ahead(ps, 17.1, 20.0, 2.0)] == [30.0]
+
+
+def test_one_table_answers_every_pair_as_a_table_of_its_own_would():
+    """What it keeps of one pair is never given for another (nor for their crossing)."""
+    src = Junction()
+    ends = ["N_out", "W_out", "E_out"]
+    shared = LinkTable(src)
+    links = {e: _link(shared, src, "S_in", e).link for e in ends}
+    for a in ends:
+        for b in ends:
+            if a != b:
+                shared.conflict(links[a], links[b])
+    for a in ends:
+        for b in ends:
+            if a == b:
+                continue
+            fresh = LinkTable(src)
+            want = fresh.apart_after(_link(fresh, src, "S_in", a).link,
+                                     _link(fresh, src, "S_in", b).link)
+            assert shared.apart_after(links[a], links[b]) == want, (a, b)
