@@ -194,3 +194,35 @@ def test_the_worked_example_of_a_new_rule_in_the_architecture_page_works():
     assert paper.decide(near).accel_mps2 > 2.0  # from rest the free game speeds up harder
     assert gentle.decide(near).accel_mps2 == 2.0 and gentle.decide(near).note == rule.name
     assert gentle.decide(far) == paper.decide(far)
+
+
+@pytest.mark.parametrize("ctrl, vb, va, mb", [
+    (NashController(P), 2.0, 3.0, 3.0),
+    (StackelbergController(P, is_leader=False), 2.0, 2.0, 5.0),
+    (StackelbergController(P, is_leader=True), 2.0, 3.0, 5.0)])
+def test_the_partners_own_conflict_is_played_and_changes_the_answer(ctrl, vb, va, mb):
+    """Two partners that meet each other 3 m and ``mb`` m before their own point: the policy
+    plays that conflict (in controller units, at the pair's angle, as given either way round),
+    and here it changes what the ego does."""
+    encounters = (enc("b", 10.0, 6.0, vb), enc("a", 8.0, 6.0, va))
+    base = view(*encounters, speed=3.0)
+    mutual = MutualEncounter("a", "b", 3.0, mb, math.pi / 3)
+    d = make_policy("paper", ctrl).decide(base._replace(mutual=(mutual,)))
+    right, third = round(math.pi / 2, 6), round(math.pi / 3, 6)
+    game = [PairConflict(0, 1, 0.8, 0.6, right), PairConflict(0, 2, 1.0, 0.6, right),
+            PairConflict(1, 2, 0.3, mb / K, third)]
+    speeds = [0.3, va / K, vb / K]
+    if isinstance(ctrl, NashController):
+        expected = solve_nash_n(speeds, game, P)
+    else:
+        expected = solve_stackelberg_n(speeds, game, P, ctrl.is_leader)
+    assert d.accel_mps2 == expected.ego_accel_mps2 * K
+    flipped = MutualEncounter("b", "a", mb, 3.0, math.pi / 3)
+    assert make_policy("paper", ctrl).decide(base._replace(mutual=(flipped,))).accel_mps2 == \
+        d.accel_mps2
+    alone = make_policy("paper", ctrl).decide(base)
+    assert alone.accel_mps2 != d.accel_mps2  # the premise: the partners' conflict matters here
+    # a conflict with a vehicle that is no partner is not played
+    stranger = MutualEncounter("a", "zz", 3.0, mb, math.pi / 3)
+    assert make_policy("paper", ctrl).decide(base._replace(mutual=(stranger,))).accel_mps2 == \
+        alone.accel_mps2
