@@ -158,3 +158,40 @@ def test_the_group_that_went_ends_once_every_member_has_gone():
     assert r.memory.group and r.memory.going
     _step(r, 2.0, 3.0, _enc("b", d_me=-10.0), vid="a")  # past the point: cleared
     assert not r.memory.group and not r.memory.going
+
+
+def test_a_yielding_member_waits_for_a_higher_one_while_it_moves_and_wait_s_after_it_stops():
+    r = _rule()
+    inside = _enc("b", other_inside=True)
+    assert _form(r, inside, vid="a").note == "yield"  # yields from t = 1
+    # the higher one creeps on (at the rest speed: moving), not yet clear: keep waiting for it
+    for t in (1.5, 2.0, 2.5):
+        assert _step(r, t, 0.0, inside._replace(other_speed_mps=REST_SPEED_MPS),
+                     vid="a").note == "yield", t
+    # it stands again from 2.5: after wait_s more it is held up by something the ego cannot see
+    assert _step(r, 3.0, 0.0, inside, vid="a").note == "yield"
+    assert _step(r, 3.5 - 1e-6, 0.0, inside, vid="a").note == "yield"
+    assert _step(r, 3.5, 0.0, inside, vid="a").note == "priority"
+
+
+def test_a_higher_member_that_has_not_moved_for_wait_s_is_passed_at_exactly_wait_s():
+    r = _rule()
+    inside = _enc("b", other_inside=True)
+    _form(r, inside, vid="a")  # yields from t = 1
+    assert _step(r, 2.0 - 1e-6, 0.0, inside, vid="a").note == "yield"
+    assert _step(r, 2.0, 0.0, inside, vid="a").note == "priority"
+
+
+def test_a_member_at_the_rest_speed_is_not_taken_for_standing():
+    r = _rule()
+    d = _form(r, _enc("b"), vid="a")
+    assert d.note == "priority" and d.candidates[0].status == STANDING
+    d = _step(r, 1.1, 0.0, _enc("b", v=REST_SPEED_MPS), vid="a")
+    assert d.note == "priority" and d.candidates[0].status == PARTNER
+
+
+def test_a_group_outlasts_a_step_without_any_encounter_while_the_ego_stands():
+    r = _rule()
+    _form(r, _enc("b", other_inside=True), vid="a")
+    _step(r, 1.1, 0.0, vid="a")  # nothing seen this step
+    assert set(r.memory.group) == {"b"}

@@ -226,3 +226,21 @@ def test_the_partners_own_conflict_is_played_and_changes_the_answer(ctrl, vb, va
     stranger = MutualEncounter("a", "zz", 3.0, mb, math.pi / 3)
     assert make_policy("paper", ctrl).decide(base._replace(mutual=(stranger,))).accel_mps2 == \
         alone.accel_mps2
+
+
+def test_the_footprint_safety_distance_is_played_where_it_changes_the_answer():
+    """3 m from the point each (0.3 QCar-m, inside the footprint distance of 0.52 but beyond
+    the game's 0.4): with the footprints' distance the game is another one."""
+    e = enc("o", 3.0, 3.0, 1.0)
+    margin = make_policy("paper", NashController(P), PolicyOptions(d_safe_margin_m=0.1))
+    d = margin.decide(view(e, speed=1.0))
+    touch = math.hypot(3.0, 3.0) / K
+    p = P.with_overrides(crossing_angle_rad=round(math.pi / 2, 6), d_safe_m=round(0.1 + touch, 9))
+    assert d.accel_mps2 == nash_action(VehicleState(0.3, 0.1), VehicleState(0.3, 0.1), p) * K
+    assert d.accel_mps2 != make_policy("paper", NashController(P)).decide(
+        view(e, speed=1.0)).accel_mps2
+    # a partner beyond the game's reach at the default distance is within it at the larger one
+    far = P.collision_range_m() + P.reach_m(0.0)
+    just = enc("o", (far + 0.05) * K, 3.0, 0.0)
+    assert make_policy("paper", NashController(P)).decide(view(just)).partners == ()
+    assert margin.decide(view(just)).partners == ("o",)

@@ -286,3 +286,90 @@ def test_every_driver_is_looked_at_whatever_comes_before_it():
 def test_a_cap_equal_to_the_command_changes_nothing():
     d = _give_way(0.2, _major(8.0, 2.0), accel=0.0)
     assert d.note == "" and d.accel_mps2 == 0.0
+
+
+# --- the safety filter's zones, from the formula its docstring states ---------------------------
+
+def test_a_zone_is_the_footprints_reach_grown_by_clearance_and_bounds_and_the_bands():
+    from gt_plugin.control.safety import SafetyOptions, zone_clear_times
+    opt = SafetyOptions()
+    unc = Uncertainty(own_position_m=0.3, other_position_m=0.4)
+    e = Encounter("b", 20.0, 30.0, 0.0, math.pi / 2, L, W, ego_band_m=(5.0, 1.0),
+                  other_band_m=(1.0, 6.0))
+    view = EgoView("a", 5.0, L, W, K, 10.0, 8.0, (e,), time_s=0.0)
+    fp = footprint_half_m(L, W, W, math.pi / 2)  # 3 m: beyond it the bands decide if longer
+    me_in, me_out = max(fp, 5.0 + L / 2), max(fp, 1.0 + L / 2)  # 7 and 3
+    o_out = max(fp, 6.0 + L / 2)  # 8
+    entry, leave, t_in, o_leave = zone_clear_times(view, e, 2.0, opt, unc, static=True)
+    assert entry == pytest.approx(20.0 - me_in - (opt.clearance_m + 0.3))
+    assert leave == pytest.approx(20.0 + me_out + opt.clearance_m + 0.3)
+    assert t_in == math.inf  # 30 m off: standing there it is in nobody's way
+    assert o_leave == pytest.approx(30.0 - 0.4 + o_out + opt.clearance_m + 0.4)
+    near = e._replace(other_distance_m=2.0)  # standing across the ego's band already
+    assert zone_clear_times(view, near, 2.0, opt, unc, static=True)[2] == 0.0
+
+
+def test_a_moving_others_entry_is_timed_from_where_it_may_be_now():
+    from gt_plugin.control.kinematics import time_to_cover_s
+    from gt_plugin.control.safety import SafetyOptions, zone_clear_times
+    opt = SafetyOptions()
+    unc = Uncertainty(other_position_m=0.4, other_speed_mps=0.5, latency_s=0.2)
+    e = Encounter("b", 20.0, 30.0, 6.0, math.pi / 2, L, W)
+    view = EgoView("a", 5.0, L, W, K, 10.0, 8.0, (e,), time_s=0.0)
+    a_o = 2.0
+    v = 6.5
+    d_now = 30.0 - 0.4 - (v * 0.2 + a_o * 0.04 / 2)
+    fp = footprint_half_m(L, W, W, math.pi / 2)
+    _, _, t_in, o_leave = zone_clear_times(view, e, a_o, opt, unc)
+    assert t_in == pytest.approx(time_to_cover_s(d_now - fp - (opt.clearance_m + 0.4),
+                                                 v + a_o * 0.2, a_o))
+    assert o_leave == pytest.approx(d_now + fp + opt.clearance_m + 0.4)
+    # standing, with its speed known exactly: it starts no sooner than the start delay
+    still = e._replace(other_speed_mps=0.0)
+    _, _, t_still, _ = zone_clear_times(view, still, a_o, opt, Uncertainty())
+    assert t_still == pytest.approx(opt.start_delay_s + time_to_cover_s(
+        30.0 - fp - opt.clearance_m, 0.0, a_o))
+
+
+# --- keep clear at its boundaries ---------------------------------------------------------------
+
+def _keep_clear(speed: float, ahead: float, accel: float = 1.0) -> Draft:
+    from gt_plugin.control.safe import KeepClear
+    d = Draft()
+    d.accel_mps2 = accel
+    KeepClear().apply(EgoView("a", speed, L, W, K, 10.0, 8.0, (), time_s=0.0,
+                              junction_ahead_m=ahead, exit_room_m=0.0), d)
+    return d
+
+
+def test_keep_clear_stops_before_a_blocked_junction_while_it_can():
+    # front = ahead - L/2; it stops within front - 0.5
+    d = _keep_clear(4.0, 3.5)  # 1 m of room at 4 m/s: exactly its 8 m/s^2 still does
+    assert d.note == "keep clear" and d.accel_mps2 == -8.0
+    assert _keep_clear(4.0 + 1e-6, 3.5).note == ""  # a hair faster: too late, it goes through
+    d = _keep_clear(5.0, 2.5)  # the front at 0.5 m: no room; not more than 0.5 m off: it brakes
+    assert d.note == "keep clear" and d.accel_mps2 == -8.0
+    d = _keep_clear(3.0, 0.8)  # its front past the junction's start already: it brakes
+    assert d.note == "keep clear" and d.accel_mps2 == -8.0
+    assert _keep_clear(3.0, 0.8, accel=-8.0).note == ""  # already braking as hard: unchanged
+
+
+def test_a_vehicle_out_of_reach_is_no_partner():
+    from gt_plugin.control import make_policy
+    from gt_plugin.game import GameParams
+    p = GameParams()
+    pol = make_policy("paper", NashController(p))
+    near = _enc("near", 10.0, 12.0, 3.0)
+    far = _enc("far", 10.0, 400.0, 3.0)
+    d = pol.decide(EgoView("me", 2.0, L, W, K, math.inf, math.inf, (near, far)))
+    assert d.partners == ("near",)
+
+
+def test_free_driving_answers_each_speed_for_itself():
+    from gt_plugin.control import make_policy
+    from gt_plugin.game import GameParams, free_action
+    p = GameParams()
+    pol = make_policy("paper", NashController(p))
+    for speed in (0.0, 2.0, 5.0, 2.0, 0.0):
+        d = pol.decide(EgoView("me", speed, L, W, K, math.inf, math.inf, ()))
+        assert d.accel_mps2 == free_action(VehicleState(0.0, speed / K), p) * K
