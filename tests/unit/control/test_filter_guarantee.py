@@ -12,6 +12,7 @@ the errors still drawn but the view told they are zero, a collision is found.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -164,7 +165,8 @@ def collides(c: Crossing, honest: bool = True, duration_s: float = 20.0) -> bool
     return False
 
 
-@settings(max_examples=120, deadline=None)
+# a quarter under mutation testing (docs/mutation.md): the full count costs a surviving mutant 30 s
+@settings(max_examples=30 if "mutmut" in sys.modules else 120, deadline=None)
 @given(crossings())
 def test_cars_that_run_the_filter_never_overlap(c):
     assert not collides(c)

@@ -4,6 +4,7 @@ the world's drivers are given way by the world's rules."""
 from __future__ import annotations
 
 import math
+import sys
 
 import pytest
 from hypothesis import given, settings
@@ -151,7 +152,8 @@ _CTRL = {"nash": lambda: NashController(P),
          "follower": lambda: StackelbergController(P, is_leader=False)}
 
 
-@settings(max_examples=150, deadline=None)
+# a quarter under mutation testing (docs/mutation.md): the full count costs a surviving mutant 16 s
+@settings(max_examples=38 if "mutmut" in sys.modules else 150, deadline=None)
 @given(kinds=st.tuples(st.sampled_from(sorted(_CTRL)), st.sampled_from(sorted(_CTRL))),
        d=st.tuples(st.floats(0.6, 2.0), st.floats(0.6, 2.0)),
        v=st.tuples(st.floats(0.0, 0.5), st.floats(0.0, 0.5)))
