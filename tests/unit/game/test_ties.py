@@ -190,3 +190,14 @@ def test_saturated_terms_are_exact():
         dt_s=1.0, horizon_steps=1, beta=64.0, d_safe_m=1.0, v_desired_mps=1.0)
     assert math.tanh(p.beta * (p.d_safe_m - 0.5)) + 1.0 == 2.0
     assert p.collision_range_m() < 1.5
+
+
+@settings(max_examples=600)
+@given(saturating_params(), halves, half_speeds, halves, half_speeds, st.booleans())
+def test_two_player_ties_with_exact_collision_terms_are_broken_as_the_literal_algorithms_do(
+        p, d1, v1, d2, v2, lead):
+    """A follower's equal costs may now split differently between own cost and collision, so
+    its equal replies differ in the leader's cost: the strong Stackelberg tie-break decides."""
+    ego, other = VehicleState(d1, v1), VehicleState(d2, v2)
+    assert solve_nash(ego, other, p) == reference_nash(ego, other, p)
+    assert solve_stackelberg(ego, other, p, lead) == reference_stackelberg(ego, other, p, lead)
