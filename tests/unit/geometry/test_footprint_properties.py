@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.geometry import Body, build_path, centre_s, find_conflict, footprints_overlap
+from gt_plugin.geometry import Body, build_path, centre_s, find_conflict, footprints_overlap, \
+    lane_path
 from gt_plugin.geometry import PathError
 from tests.unit.geometry.lanes import HandMadeLanes
 
@@ -137,3 +138,39 @@ def test_a_vehicles_centre_is_half_its_length_behind_its_front_on_its_path():
     with pytest.raises(PathError) as err:
         centre_s(a, "v", "b_in", 1.0, 4.0)
     assert str(err.value) == "vehicle 'v' is on lane 'b_in', off its path"
+
+
+class Bent(HandMadeLanes):
+    """Two lanes, the first a bent polyline of short and long segments, the second straight."""
+
+    def __init__(self) -> None:
+        self.shape = {"p": [(0.0, 0.0), (0.3, 0.4), (0.6, 0.8), (3.6, 4.8)],
+                      "q": [(3.6, 4.8), (3.6, 10.8)]}
+        self.links = {"p": [("q", "")]}
+
+
+def _walk(points, s):
+    """The point at arc length s along the polyline, walked segment by segment (extrapolated
+    along the first and the last segment beyond the ends)."""
+    segs = list(zip(points, points[1:]))
+    for k, (a, b) in enumerate(segs):
+        length = math.dist(a, b)
+        if s <= length or k == len(segs) - 1:
+            if s < 0 and k > 0:
+                continue
+            t = s / length
+            return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]),
+                    math.atan2(b[1] - a[1], b[0] - a[0]))
+        s -= length
+    raise AssertionError
+
+
+def test_poses_and_lanes_along_a_bent_path():
+    path = lane_path(Bent(), ["p", "q"])
+    pts = [(0.0, 0.0), (0.3, 0.4), (0.6, 0.8), (3.6, 4.8), (3.6, 10.8)]
+    for s in (-1.0, 0.0, 0.2, 0.5, 0.75, 1.0, 2.5, 4.99, 5.0, 5.5, 11.0, 13.0):
+        assert path.pose_at(s) == pytest.approx(_walk(pts, s), abs=1e-12), s
+    # the lane and the position along it: p is 0.5 + 0.5 + 5 = 6 m long, q starts there
+    assert path.lane_at(0.0) == ("p", 0.0) and path.lane_at(5.5) == ("p", 5.5)
+    assert path.lane_at(6.0) == ("q", 0.0) and path.lane_at(8.0) == ("q", 2.0)
+    assert path.lane_at(-1.0) == ("p", -1.0)  # before the start: the first lane, extrapolated
