@@ -10,8 +10,10 @@ from typing import Iterator, NamedTuple
 import pytest
 from hypothesis import HealthCheck, Phase, settings
 
+from tests.mutation import under_mutation
+
 # Mutation testing (docs/mutation.md) runs these tests inside mutmut's own process.
-UNDER_MUTMUT = "mutmut" in sys.modules
+UNDER_MUTMUT = under_mutation()
 
 # Deterministic property runs in CI; the "ci" profile is loaded by default. Under mutation testing
 # without the example database (a failure found on one mutant is not replayed on the next: every

@@ -24,6 +24,17 @@ from pathlib import Path
 PACKAGES = ("game", "control", "geometry")
 
 
+def under_mutation() -> bool:
+    """Whether these tests run inside mutmut's own process (a mutation run)."""
+    return "mutmut" in sys.modules
+
+
+def examples(full: int, under_mutation_runs: int) -> int:
+    """A property test's example count: fewer inside a mutation run, where the kernels may run as
+    plain Python and every surviving mutant pays for the whole count (docs/mutation.md)."""
+    return under_mutation_runs if under_mutation() else full
+
+
 def configure(package: str) -> None:
     """Narrow the ``[tool.mutmut]`` settings to one package (before mutmut's command runs)."""
     from mutmut.configuration import config

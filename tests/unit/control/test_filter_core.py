@@ -11,7 +11,7 @@ import pytest
 
 from gt_plugin.control import EgoView, Encounter, Uncertainty
 from gt_plugin.control.kinematics import stopping_distance_m, time_to_cover_s
-from gt_plugin.control.safety import SafetyOptions, _safe, filter_command
+from gt_plugin.control.safety import SafetyOptions, _safe, filter_command, zone_clear_times
 
 L, W = 4.0, 2.0
 OPT = SafetyOptions()
@@ -105,7 +105,6 @@ def test_a_safe_command_is_kept_an_unsafe_one_replaced_by_the_nearest_safe_one()
     got, changed = filter_command(view, 8.0, ACTS, DT, [e], 10.0, 8.0, OPT)
     assert changed and got < 8.0
     # the nearest of the safe candidates: every one nearer to 8 is unsafe
-    from gt_plugin.control.safety import zone_clear_times
     zones = [zone_clear_times(view, e, 10.0, OPT, view.uncertainty)]
     safe = [c for c in ACTS if _safe(view, c, zones, DT, 8.0, OPT, Uncertainty())[0]]
     assert got == min(safe, key=lambda c: (abs(c - 8.0), c))
@@ -118,7 +117,6 @@ def test_with_nothing_safe_it_brakes_fully_unless_braking_leaves_it_in_the_other
     # sure to stop after one more step (6.21 m) but stops before it braking now (6.25 m < 6.5)
     e = _crossing(9.5, 4.0, 10.0)
     view = _view(10.0, enc=(e,))
-    from gt_plugin.control.safety import zone_clear_times
     zones = [zone_clear_times(view, e, 10.0, OPT, view.uncertainty)]
     assert not any(_safe(view, c, zones, DT, 8.0, OPT, Uncertainty())[0] for c in ACTS)
     got, changed = filter_command(view, 8.0, ACTS, DT, [e], 10.0, 8.0, OPT)

@@ -12,7 +12,6 @@ the errors still drawn but the view told they are zero, a collision is found.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +25,7 @@ from gt_plugin.geometry import QCAR2_BODY, footprints_overlap
 from gt_plugin.perception import (PAIR_KNOWS, EgoKnowledge, PairScene, Sighting,
                                   register_game_vehicle, view_of)
 from gt_plugin.specs import GameSpec
+from tests.mutation import examples
 
 K = 10.0  # world metres per QCar metre, as every stage gives the policy
 DT = 0.1
@@ -166,7 +166,7 @@ def collides(c: Crossing, honest: bool = True, duration_s: float = 20.0) -> bool
 
 
 # a quarter under mutation testing (docs/mutation.md): the full count costs a surviving mutant 30 s
-@settings(max_examples=30 if "mutmut" in sys.modules else 120, deadline=None)
+@settings(max_examples=examples(120, 30), deadline=None)
 @given(crossings())
 def test_cars_that_run_the_filter_never_overlap(c):
     assert not collides(c)

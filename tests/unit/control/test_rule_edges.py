@@ -9,18 +9,20 @@ import math
 
 import pytest
 
-from gt_plugin.control import (EgoView, Encounter, Mutual, NashController, Partner,
-                               StackelbergController, Uncertainty, FastThenBrake)
-from gt_plugin.control.kinematics import stop_accel_mps2
+from gt_plugin.control import (EgoView, Encounter, FastThenBrake, Mutual, NashController,
+                               Partner, StackelbergController, Uncertainty, make_policy)
+from gt_plugin.control.kinematics import stop_accel_mps2, time_to_cover_s
 from gt_plugin.control.policy import (PARTNER, CLEARED, RESOLUTION_DIGITS, Candidate, Draft,
                                       footprint_d_safe_m)
 from gt_plugin.control.registry import (CONTROLLER_NAMES, GAME_CONTROLLER_NAMES,
                                         UnknownControllerError, UnknownPolicyError,
                                         controller_kind)
-from gt_plugin.control.safe import LivenessOptions, _ego_leads_auto, _stop_within
-from gt_plugin.control.safety import footprint_half_m, in_the_others_way, standing_in_the_way
-from gt_plugin.game import (GameParams, PairConflict, VehicleState, solve_nash, solve_nash_n,
-                            solve_stackelberg, solve_stackelberg_n)
+from gt_plugin.control.safe import (GiveWay, KeepClear, LivenessOptions, _ego_leads_auto,
+                                    _stop_within)
+from gt_plugin.control.safety import (SafetyOptions, footprint_half_m, in_the_others_way,
+                                      standing_in_the_way, zone_clear_times)
+from gt_plugin.game import (GameParams, PairConflict, VehicleState, free_action, solve_nash,
+                            solve_nash_n, solve_stackelberg, solve_stackelberg_n)
 
 K = 10.0
 L, W = 4.0, 2.0
@@ -242,7 +244,6 @@ def _major(d_other: float, v_other: float, d_me: float = 1.0, oid: str = "m", **
 
 
 def _give_way(scale: float, *enc: Encounter, accel: float = 1.0, speed: float = 0.0) -> Draft:
-    from gt_plugin.control.safe import GiveWay
     d = Draft()
     d.accel_mps2 = accel
     GiveWay().apply(EgoView("a", speed, L, W, scale, math.inf, 8.0, tuple(enc), time_s=0.0), d)
@@ -291,7 +292,6 @@ def test_a_cap_equal_to_the_command_changes_nothing():
 # --- the safety filter's zones, from the formula its docstring states ---------------------------
 
 def test_a_zone_is_the_footprints_reach_grown_by_clearance_and_bounds_and_the_bands():
-    from gt_plugin.control.safety import SafetyOptions, zone_clear_times
     opt = SafetyOptions()
     unc = Uncertainty(own_position_m=0.3, other_position_m=0.4)
     e = Encounter("b", 20.0, 30.0, 0.0, math.pi / 2, L, W, ego_band_m=(5.0, 1.0),
@@ -310,8 +310,6 @@ def test_a_zone_is_the_footprints_reach_grown_by_clearance_and_bounds_and_the_ba
 
 
 def test_a_moving_others_entry_is_timed_from_where_it_may_be_now():
-    from gt_plugin.control.kinematics import time_to_cover_s
-    from gt_plugin.control.safety import SafetyOptions, zone_clear_times
     opt = SafetyOptions()
     unc = Uncertainty(other_position_m=0.4, other_speed_mps=0.5, latency_s=0.2)
     e = Encounter("b", 20.0, 30.0, 6.0, math.pi / 2, L, W)
@@ -334,7 +332,6 @@ def test_a_moving_others_entry_is_timed_from_where_it_may_be_now():
 # --- keep clear at its boundaries ---------------------------------------------------------------
 
 def _keep_clear(speed: float, ahead: float, accel: float = 1.0) -> Draft:
-    from gt_plugin.control.safe import KeepClear
     d = Draft()
     d.accel_mps2 = accel
     KeepClear().apply(EgoView("a", speed, L, W, K, 10.0, 8.0, (), time_s=0.0,
@@ -355,8 +352,6 @@ def test_keep_clear_stops_before_a_blocked_junction_while_it_can():
 
 
 def test_a_vehicle_out_of_reach_is_no_partner():
-    from gt_plugin.control import make_policy
-    from gt_plugin.game import GameParams
     p = GameParams()
     pol = make_policy("paper", NashController(p))
     near = _enc("near", 10.0, 12.0, 3.0)
@@ -366,8 +361,6 @@ def test_a_vehicle_out_of_reach_is_no_partner():
 
 
 def test_free_driving_answers_each_speed_for_itself():
-    from gt_plugin.control import make_policy
-    from gt_plugin.game import GameParams, free_action
     p = GameParams()
     pol = make_policy("paper", NashController(p))
     for speed in (0.0, 2.0, 5.0, 2.0, 0.0):

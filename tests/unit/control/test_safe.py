@@ -4,7 +4,6 @@ the world's drivers are given way by the world's rules."""
 from __future__ import annotations
 
 import math
-import sys
 
 import pytest
 from hypothesis import given, settings
@@ -18,6 +17,7 @@ from gt_plugin.data import scenario_path
 from gt_plugin.game import GameParams
 from gt_plugin.scenario import load_cases
 from gt_plugin.stages.ideal import IdealStage
+from tests.mutation import examples
 
 P = GameParams()
 HW = {c.id: c for c in load_cases(scenario_path("paper_hardware"))}
@@ -153,7 +153,7 @@ _CTRL = {"nash": lambda: NashController(P),
 
 
 # a quarter under mutation testing (docs/mutation.md): the full count costs a surviving mutant 16 s
-@settings(max_examples=38 if "mutmut" in sys.modules else 150, deadline=None)
+@settings(max_examples=examples(150, 38), deadline=None)
 @given(kinds=st.tuples(st.sampled_from(sorted(_CTRL)), st.sampled_from(sorted(_CTRL))),
        d=st.tuples(st.floats(0.6, 2.0), st.floats(0.6, 2.0)),
        v=st.tuples(st.floats(0.0, 0.5), st.floats(0.0, 0.5)))

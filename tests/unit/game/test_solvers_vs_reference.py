@@ -1,18 +1,17 @@
 """The compiled solvers return the literal Algorithms' actions (hypothesis, thousands of states)."""
 
-import sys
-
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gt_plugin.game import (GameParams, VehicleState, nash_action, reference_nash, reference_stackelberg,
                             solve_nash, solve_stackelberg, stackelberg_action)
 from gt_plugin.game.model import player_cost
+from tests.mutation import examples
 from tests.unit.strategies import params, states
 
 # 2,500 examples of the paper's own game; a tenth under mutation testing (docs/mutation.md), where
 # the kernels run as plain Python and the full count costs a surviving mutant a quarter of an hour.
-DEFAULT_GAME_EXAMPLES = 250 if "mutmut" in sys.modules else 2500
+DEFAULT_GAME_EXAMPLES = examples(2500, 250)
 
 # The kernels use the same libm tanh in the same order as the reference: actions and values must
 # agree exactly, ties included.

@@ -42,17 +42,19 @@ def dyadic_params(draw: st.DrawFn) -> GameParams:
 
 
 @st.composite
-def dyadic_games(draw: st.DrawFn) -> tuple[list[float], list[PairConflict]]:
+def dyadic_games(draw: st.DrawFn, angles: tuple[float, ...] = ANGLES,
+                 d_safes: tuple[float | None, ...] = (None, 0.5, 1.0),
+                 min_pairs: int = 1) -> tuple[list[float], list[PairConflict]]:
     """3-4 players; each conflict written either way round (``PairConflict(i, j, ...)`` or
     ``(j, i, ...)``, the same conflict)."""
     n = draw(st.integers(3, 4))
     speeds = [draw(half_speeds) for _ in range(n)]
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
-    chosen = draw(st.lists(st.sampled_from(pairs), min_size=1, unique=True))
+    chosen = draw(st.lists(st.sampled_from(pairs), min_size=min_pairs, unique=True))
     conflicts = []
     for i, j in sorted(chosen):
-        c = PairConflict(i, j, draw(halves), draw(halves), draw(st.sampled_from(ANGLES)),
-                         draw(st.sampled_from([None, 0.5, 1.0])))
+        c = PairConflict(i, j, draw(halves), draw(halves), draw(st.sampled_from(angles)),
+                         draw(st.sampled_from(d_safes)))
         conflicts.append(_flipped(c) if draw(st.booleans()) else c)
     return speeds, conflicts
 
@@ -84,6 +86,11 @@ def test_the_free_action_is_the_first_of_the_cheapest(p, d, v):
 @settings(max_examples=500)
 @given(dyadic_params(), halves, half_speeds, halves, half_speeds, st.booleans())
 def test_two_player_ties_are_broken_as_the_literal_algorithms_break_them(p, d1, v1, d2, v2, lead):
+    _assert_two_players_literal(p, d1, v1, d2, v2, lead)
+
+
+def _assert_two_players_literal(p: GameParams, d1: float, v1: float, d2: float, v2: float,
+                                lead: bool) -> None:
     ego, other = VehicleState(d1, v1), VehicleState(d2, v2)
     assert solve_nash(ego, other, p) == reference_nash(ego, other, p)
     assert solve_stackelberg(ego, other, p, lead) == reference_stackelberg(ego, other, p, lead)
@@ -93,7 +100,13 @@ def test_two_player_ties_are_broken_as_the_literal_algorithms_break_them(p, d1, 
 @given(dyadic_games(), dyadic_params(), st.sampled_from([1, 2, MAX_PASSES]))
 def test_many_player_ties_are_broken_as_the_literal_dynamics_break_them(game, p, cap):
     """Under a pass cap too: its fallback (the visited profile of lowest potential) ties."""
-    speeds, conflicts = game
+    _assert_many_players_literal(*game, p, cap)
+
+
+def _assert_many_players_literal(speeds: list[float], conflicts: list[PairConflict],
+                                 p: GameParams, cap: int) -> None:
+    """Nash and both Stackelberg roles: the literal dynamics' profile, value and convergence
+    (the ego's Stackelberg cost summed in another order: equal to 1e-12)."""
     sol = solve_nash_n(speeds, conflicts, p, cap)
     assert (sol.indices, sol.value, sol.converged) == reference_nash_n(speeds, conflicts, p, cap)
     for leader in (True, False):
@@ -159,35 +172,16 @@ def saturating_params(draw: st.DrawFn) -> GameParams:
         crossing_angle_rad=math.pi / 2)
 
 
-@st.composite
-def saturating_games(draw: st.DrawFn) -> tuple[list[float], list[PairConflict]]:
-    n = draw(st.integers(3, 4))
-    speeds = [draw(half_speeds) for _ in range(n)]
-    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
-    chosen = draw(st.lists(st.sampled_from(pairs), min_size=2, unique=True))
-    conflicts = []
-    for i, j in sorted(chosen):
-        c = PairConflict(i, j, draw(halves), draw(halves), math.pi / 2)
-        conflicts.append(_flipped(c) if draw(st.booleans()) else c)
-    return speeds, conflicts
-
-
 @settings(max_examples=400)
-@given(saturating_games(), saturating_params(), st.sampled_from([1, 2, MAX_PASSES]))
+@given(dyadic_games(angles=(math.pi / 2,), d_safes=(None,), min_pairs=2), saturating_params(),
+       st.sampled_from([1, 2, MAX_PASSES]))
 def test_ties_split_between_partners_are_broken_as_the_literal_dynamics_break_them(game, p, cap):
-    speeds, conflicts = game
-    sol = solve_nash_n(speeds, conflicts, p, cap)
-    assert (sol.indices, sol.value, sol.converged) == reference_nash_n(speeds, conflicts, p, cap)
-    for leader in (True, False):
-        sol = solve_stackelberg_n(speeds, conflicts, p, leader, cap)
-        ref, cost, ok, _ = reference_stackelberg_n(speeds, conflicts, p, leader, cap)
-        assert (sol.indices, sol.converged, sol.value) == (ref, ok, cost)
+    _assert_many_players_literal(*game, p, cap)
 
 
 def test_saturated_terms_are_exact():
     """The premise: 0.5 m apart the term is exactly 2, 1.5 m apart exactly 0."""
-    p = GameParams(
-        dt_s=1.0, horizon_steps=1, beta=64.0, d_safe_m=1.0, v_desired_mps=1.0)
+    p = GameParams(dt_s=1.0, horizon_steps=1, beta=64.0, d_safe_m=1.0, v_desired_mps=1.0)
     assert math.tanh(p.beta * (p.d_safe_m - 0.5)) + 1.0 == 2.0
     assert p.collision_range_m() < 1.5
 
@@ -198,6 +192,4 @@ def test_two_player_ties_with_exact_collision_terms_are_broken_as_the_literal_al
         p, d1, v1, d2, v2, lead):
     """A follower's equal costs may now split differently between own cost and collision, so
     its equal replies differ in the leader's cost: the strong Stackelberg tie-break decides."""
-    ego, other = VehicleState(d1, v1), VehicleState(d2, v2)
-    assert solve_nash(ego, other, p) == reference_nash(ego, other, p)
-    assert solve_stackelberg(ego, other, p, lead) == reference_stackelberg(ego, other, p, lead)
+    _assert_two_players_literal(p, d1, v1, d2, v2, lead)

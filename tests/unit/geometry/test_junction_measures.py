@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.geometry import build_path, lane_path
+from gt_plugin.geometry import lane_path
 from gt_plugin.geometry.junctions import (APART_M, BAND_M, JunctionIndex, LinkTable, Passage,
                                           _distance_to, passages_ahead)
 from tests.unit.geometry.lanes import HandMadeLanes
