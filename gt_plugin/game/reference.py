@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from gt_plugin.game.model import collision_cost, own_cost, predict
-from gt_plugin.game.nplayer import PairConflict
+from gt_plugin.game.nplayer import MAX_PASSES, PairConflict
 from gt_plugin.game.params import GameParams, VehicleState
 from gt_plugin.game.solution import JointDecision
 
@@ -207,7 +207,7 @@ class _NGame:
 
 
 def reference_nash_n(speeds: list[float], conflicts: list[PairConflict], params: GameParams,
-                     max_passes: int = 50) -> tuple[tuple[int, ...], float, bool]:
+                     max_passes: int = MAX_PASSES) -> tuple[tuple[int, ...], float, bool]:
     """Best-response dynamics on the N-player potential, literally: from every player's free
     action, players 0, 1, ... in turn. Returns (profile, potential, converged)."""
     g = _NGame(speeds, conflicts, params)
@@ -216,7 +216,8 @@ def reference_nash_n(speeds: list[float], conflicts: list[PairConflict], params:
 
 
 def reference_stackelberg_n(speeds: list[float], conflicts: list[PairConflict],
-                            params: GameParams, ego_is_leader: bool, max_passes: int = 50
+                            params: GameParams, ego_is_leader: bool,
+                            max_passes: int = MAX_PASSES
                             ) -> tuple[tuple[int, ...], float, bool, list[float]]:
     """The many-player hierarchy of :mod:`gt_plugin.game.nplayer`, literally.
 
