@@ -54,6 +54,13 @@ CASES = [  # speed, command, zone (entry, exit, other's entry time, its exit), b
 @pytest.mark.parametrize("v, u, zone, b, lag, s", CASES)
 def test_a_command_is_safe_if_it_can_still_stop_or_leaves_a_headway_before_the_other(
         v, u, zone, b, lag, s):
+    assert_the_rule(v, u, zone, b, lag, s)
+
+
+def assert_the_rule(v: float, u: float, zone: tuple[float, float, float, float], b: float,
+                    lag: float, s: float) -> None:
+    """``_safe`` on one zone answers as :func:`_margin` says (safe where (a) holds or the
+    margin is not negative, and that margin as its worst)."""
     want = _margin(v, u, zone, b, lag, s)
     ok, worst = _safe(_view(v, lag), u, [zone], DT, b, OPT, Uncertainty(own_speed_mps=s))
     if want is None:

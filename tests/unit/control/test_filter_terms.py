@@ -16,7 +16,7 @@ from gt_plugin.control.kinematics import stopping_distance_m, time_to_cover_s
 from gt_plugin.control.safety import (SafetyOptions, _comes_second, _safe, filter_command,
                                       footprint_half_m, standing_in_the_way, zone_clear_times,
                                       zone_cleared)
-from tests.unit.control.test_filter_core import _margin
+from tests.unit.control.test_filter_core import _margin, assert_the_rule
 
 L, W = 4.0, 2.0
 OPT = SafetyOptions()
@@ -139,13 +139,7 @@ CASES = [  # speed, command, zone (entry, exit, other's entry time, its exit), b
 def test_the_rule_at_the_bounds_of_its_terms(v, u, zone, b, lag, s):
     """The rule of ``test_filter_core``, at states where the fastest speed, the brake delay,
     the floor of the speed at 0 and the last stretch before the exit each decide."""
-    want = _margin(v, u, zone, b, lag, s)
-    ok, worst = _safe(_view(v, lag=lag), u, [zone], DT, b, OPT, Uncertainty(own_speed_mps=s))
-    if want is None:
-        assert ok and worst == math.inf
-    else:
-        assert worst == pytest.approx(want, rel=1e-12, abs=1e-12)
-        assert ok is (want >= 0)
+    assert_the_rule(v, u, zone, b, lag, s)
 
 
 def test_the_cases_above_decide_by_their_term():
@@ -162,24 +156,25 @@ def test_the_cases_above_decide_by_their_term():
 
 # --- nothing safe: brake, or leave soonest ------------------------------------------------------
 
-def _fallback_brakes(view: EgoView, encounters: list[Encounter], b: float,
-                     static: frozenset[str]) -> bool:
-    """The module docstring's choice when no command is safe: full braking while that still
-    stops the ego's footprint short of the other's path (from its fastest speed, its brake
-    delay counted), or while a vehicle standing (in ``static`` or below 0.1 m/s at its fastest)
-    is in its way, or while it stands across nobody's path, or while it comes second."""
+def _reasons_to_brake(view: EgoView, encounters: list[Encounter], b: float,
+                      static: frozenset[str]) -> dict[str, bool]:
+    """The module docstring's reasons to brake fully when no command is safe: braking still
+    stops the ego's footprint short of the other's path (from its fastest speed, its brake delay
+    counted), a vehicle standing (in ``static`` or below 0.1 m/s at its fastest) is in its way,
+    it stands across nobody's path, or it comes second."""
     unc = view.uncertainty
     zones = [zone_clear_times(view, e, 10.0, OPT, unc, e.other_id in static) for e in encounters
              if e.known and not zone_cleared(view, e)]
     zones = [z for z in zones if z[3] > 0]
     v = max(view.speed_mps + unc.own_speed_mps, 0.0)
     stop = v * view.brake_delay_s + v * v / (2 * b)
-    short = all(to_entry + OPT.clearance_m + unc.own_position_m > stop for to_entry, *_ in zones)
     standing = [e for e in encounters if e.known and (
         e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)]
-    blocked = any(standing_in_the_way(view, e) for e in standing)
-    clear = all(e.ego_across_path is False for e in encounters if e.known)
-    return short or blocked or clear or _comes_second(v, zones, stop)
+    return {"short": all(to_entry + OPT.clearance_m + unc.own_position_m > stop
+                         for to_entry, *_ in zones),
+            "blocked": any(standing_in_the_way(view, e) for e in standing),
+            "clear": all(e.ego_across_path is False for e in encounters if e.known),
+            "second": _comes_second(v, zones, stop)}
 
 
 def _random_unsafe(rng: random.Random) -> tuple[EgoView, list[Encounter], frozenset[str]]:
@@ -216,30 +211,26 @@ def test_with_nothing_safe_it_brakes_exactly_where_the_rule_says():
             continue
         cases += 1
         got, changed = filter_command(view, 8.0, ACTS, DT, encounters, 10.0, 8.0, OPT, static)
-        brakes = _fallback_brakes(view, encounters, 8.0, static)
+        why = _reasons_to_brake(view, encounters, 8.0, static)
+        brakes = any(why.values())
         assert changed and (got == -8.0) is brakes, (view, static)
         seen["brakes" if brakes else "goes on"] += 1
-        unc = view.uncertainty
-        v = max(view.speed_mps + unc.own_speed_mps, 0.0)
-        stop = v * view.brake_delay_s + v * v / 16.0
-        short = all(z[0] + OPT.clearance_m + unc.own_position_m > stop for z in zones)
-        standing = [e for e in encounters if e.other_id in static
-                    or e.other_speed_mps + unc.other_speed_mps < 0.1]
-        blocked = any(standing_in_the_way(view, e) for e in standing)
-        clear = all(e.ego_across_path is False for e in encounters)
-        second = _comes_second(v, zones, stop)
-        seen["short only"] += short and not (blocked or clear or second)
-        seen["blocked only"] += blocked and not (short or clear or second)
+        seen["short only"] += [k for k, v in why.items() if v] == ["short"]
+        seen["blocked only"] += [k for k, v in why.items() if v] == ["blocked"]
     assert all(n > 0 for n in seen.values()), seen
 
 
 def test_a_vehicle_at_a_tenth_of_a_metre_a_second_is_not_standing():
-    """"Standing" is below 0.1 m/s at its fastest: one at 0.1 m/s exactly is moving."""
-    slow = _crossing(-1.0, 2.0, 0.1)  # in the ego's way, moving
-    assert standing_in_the_way(_view(10.0, slow), slow)
-    moving = not _fallback_brakes(_view(10.0, slow), [slow], 8.0, frozenset())
-    got, _ = filter_command(_view(10.0, slow), 8.0, ACTS, DT, [slow], 10.0, 8.0, OPT)
-    assert (got != -8.0) is moving
+    """"Standing" is below 0.1 m/s at its fastest. Committed, the other across its path: at
+    0.09 m/s the other stands in its way and the ego brakes; at 0.1 m/s it moves, and the ego,
+    with no other reason to brake, leaves soonest."""
+    for v_other, brakes in ((0.09, True), (0.1, False)):
+        e = _crossing(-1.0, 2.0, v_other)
+        view = _view(10.0, e)
+        why = _reasons_to_brake(view, [e], 8.0, frozenset())
+        assert why["blocked"] is brakes and not (why["short"] or why["clear"] or why["second"])
+        got, changed = filter_command(view, 8.0, ACTS, DT, [e], 10.0, 8.0, OPT)
+        assert changed and (got == -8.0) is brakes
 
 
 def test_a_car_at_rest_short_of_the_others_path_stays_there():

@@ -47,7 +47,9 @@ class TableGame:
         g.n_players = self.n_players
         g.acts = tuple(float(a) for a in range(self.n_acts))
         g.th_c = self.th_c
-        g.conflicts = [_Conflict(i, j) for i, j in self.pairs]
+        # only the players of each conflict are read: its distances and angle make the terms,
+        # which the tables give here
+        g.conflicts = [PairConflict(i, j, 0.0, 0.0, math.pi / 2) for i, j in self.pairs]
         g.own = [list(row) for row in self.own]
         g.pair = [[list(r) for r in t] for t in self.terms]
         return g
@@ -65,13 +67,6 @@ class TableGame:
 
     def profile(self, rng: random.Random) -> list[int]:
         return [rng.randrange(self.n_acts) for _ in range(self.n_players)]
-
-
-class _Conflict:
-    """What ``_NGame`` reads of a conflict: its two players."""
-
-    def __init__(self, i: int, j: int) -> None:
-        self.i, self.j = i, j
 
 
 def _kernel_dynamics(game: TableGame, u: list[int], movers: list[int], tie_player: int,
@@ -139,15 +134,16 @@ def test_a_follower_egos_equal_replies_go_to_the_lower_collision_cost_then_the_l
 
 
 def test_the_tables_are_what_both_sides_read():
-    """The premise of the comparisons: the kernels' costs are the tables' (no trajectory is
-    read, nothing recomputed), so a disagreement is one of rules, not of inputs."""
+    """The premise of the comparisons: the kernels read the tables as given (no trajectory is
+    read, no entry recomputed or written), so a disagreement is one of rules, not of inputs."""
     for rng, game in _cases(4, 50):
-        own, pi, pj, table, *_ = game.kernel_args()
+        own, pi, pj, table, tr_i, tr_j, cosv, dsafe = game.kernel_args()
         before = table.copy()
-        u = game.profile(rng)
-        _kernel_dynamics(game, u, list(range(game.n_players)), 0, 50)
-        assert np.array_equal(table, before) and not np.isnan(table).any()
-        assert math.isfinite(float(own.sum()))
+        u = np.array(game.profile(rng), dtype=np.int64)
+        _br_dynamics(u, np.arange(game.n_players), own, pi, pj, table, tr_i, tr_j, cosv, dsafe,
+                     1, 1.0, game.th_c, 0, 50)
+        _ego_best(u, own, pi, pj, table, tr_i, tr_j, cosv, dsafe, 1, 1.0, game.th_c)
+        assert np.array_equal(table, before)
 
 
 def test_a_nash_game_from_states_whose_equal_best_replies_split_differently_takes_the_first():
