@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m",
-           "footprint_within_m"]
+           "footprint_within_m", "point_to_polyline_m"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +37,9 @@ def pose(distance_m: float, approach_angle_rad: float) -> tuple[float, float, fl
     """
     ex, ey = math.cos(approach_angle_rad), math.sin(approach_angle_rad)
     return distance_m * ex, distance_m * ey, approach_angle_rad + math.pi
+
+
+_ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
 
 def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float, float]]:
@@ -85,6 +88,11 @@ def _pt_seg(p: tuple[float, float], a: tuple[float, float], b: tuple[float, floa
     return math.hypot(p[0] - (a[0] + f * dx), p[1] - (a[1] + f * dy))
 
 
+def point_to_polyline_m(point: tuple[float, float], points: list[tuple[float, float]]) -> float:
+    """Shortest distance from a point to a polyline of at least two vertices [m]."""
+    return min(_pt_seg(point, a, b) for a, b in zip(points, points[1:]))
+
+
 def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
                             points: list[tuple[float, float]]) -> float:
     """Shortest distance from a rectangular footprint to a polyline [m] (0 where they cross):
@@ -110,9 +118,9 @@ def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
 def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
                        points: list[tuple[float, float]], limit_m: float) -> bool:
     """``footprint_to_polyline_m(pose_xyh, body, points) < limit_m``, decided mostly from the
-    centre's distance to the polyline (one vectorised pass): the footprint is no farther than its
-    centre and no nearer than the centre less half its diagonal; only between the two is the
-    footprint's own distance computed."""
+    centre's distance to each segment (one vectorised pass): the footprint is no farther from a
+    segment than its centre and no nearer than the centre less half its diagonal; only the
+    segments between the two are measured against the footprint's edges."""
     x, y, _ = pose_xyh
     p = np.asarray(points, dtype=float)
     if len(p) < 2:
@@ -125,9 +133,29 @@ def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
         f = np.where(span > 0, (rel * d).sum(axis=1) / np.where(span > 0, span, 1.0), 0.0)
     f = np.clip(f, 0.0, 1.0)
     near = a + f[:, None] * d
-    centre = float(np.sqrt(((near - np.array([x, y])) ** 2).sum(axis=1)).min())
+    to_centre = np.sqrt(((near - np.array([x, y])) ** 2).sum(axis=1))
+    centre = float(to_centre.min())
     if centre < limit_m:
         return True
-    if centre - math.hypot(body.length_m / 2, body.width_m / 2) >= limit_m:
+    diagonal = math.hypot(body.length_m / 2, body.width_m / 2)
+    if centre - diagonal >= limit_m:
         return False
-    return footprint_to_polyline_m(pose_xyh, body, points) < limit_m
+    # a segment whose centre distance less the half diagonal is beyond the limit (with a margin
+    # for rounding) is beyond it from every edge too: only the others can decide
+    near_ones = np.flatnonzero(to_centre - diagonal < limit_m + _ROUNDING_M).tolist()
+    h = pose_xyh[2]
+    c, s = math.cos(h), math.sin(h)
+    hl, hw = body.length_m / 2, body.width_m / 2
+    for k in near_ones:  # a stretch of the path inside the footprint: distance 0
+        for px, py in (points[k], points[k + 1]):
+            u, v = (px - x) * c + (py - y) * s, -(px - x) * s + (py - y) * c
+            if abs(u) <= hl and abs(v) <= hw:
+                return 0.0 < limit_m
+    r = _corners(x, y, h, body)
+    edges = list(zip(r, r[1:] + r[:1]))
+    for k in near_ones:
+        a_k, b_k = points[k], points[k + 1]
+        for e0, e1 in edges:
+            if _seg_seg(e0, e1, a_k, b_k) < limit_m:
+                return True
+    return False

@@ -22,11 +22,12 @@ import math
 from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
-from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
+from gt_plugin.geometry import (Body, ConflictCache, Path, footprint_within_m,
+                                point_to_polyline_m)
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
-__all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene", "PairScene",
+__all__ = ["Meeting", "Look", "Scene", "WorldReads", "AcrossMemo", "LinkScene", "PathScene", "PairScene",
            "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
 
 BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
@@ -135,18 +136,61 @@ class WorldReads(Protocol):
 
 
 ACROSS_MARGIN_M = 0.25  # [m] a standing footprint this close to a path's swept width is in it
+BOUND_SLACK_M = 1e-6  # [m] rounding allowance of across_path's quick decision
 STANDING_MPS = 0.1  # world units: below this a vehicle stands (the policies' REST_SPEED_MPS)
 
 
 def across_path(pose: tuple[float, float, float], length_m: float, width_m: float, path: Path,
                 s_from_m: float, s_to_m: float, swept_half_width_m: float) -> bool:
     """Whether a footprint standing at ``pose`` is across ``path`` between two arc lengths: its
-    distance to the path's centreline is below the half width the path's vehicle sweeps."""
+    distance to the path's centreline is below the half width the path's vehicle sweeps.
+
+    The centreline is sampled every half metre or less. Where the centre's distance to the path's
+    own polyline decides the question whatever the samples (the common case: a footprint far
+    away), it is decided from that distance alone, with the same answer."""
+    limit = swept_half_width_m + ACROSS_MARGIN_M
     step = 0.5
     n = max(int((s_to_m - s_from_m) / step), 1)
+    piece, stretch = path.piece(s_from_m, s_to_m)
+    # a chord between samples is within half its length of the path, and the footprint within
+    # half its diagonal of its centre; the slack absorbs rounding of the samples' positions
+    chord = 0.5 * stretch * (s_to_m - s_from_m) / n
+    centre = point_to_polyline_m(pose[:2], piece)
+    if centre + chord + BOUND_SLACK_M < limit:
+        return True  # every point of the path is within a half chord of the samples' polyline
+    if centre - chord - math.hypot(length_m / 2, width_m / 2) - BOUND_SLACK_M >= limit:
+        return False
     pts = [path.pose_at(s_from_m + k * (s_to_m - s_from_m) / n)[:2] for k in range(n + 1)]
-    return footprint_within_m(pose, Body(length_m, width_m), pts,
-                              swept_half_width_m + ACROSS_MARGIN_M)
+    return footprint_within_m(pose, Body(length_m, width_m), pts, limit)
+
+
+class AcrossMemo:
+    """:func:`across_path`'s answers kept for one step: a vehicle standing still meets the same
+    others from the same place step after step, with exactly the same inputs, so the answer of
+    the step before is the answer (kept by the SUMO loop across steps)."""
+
+    def __init__(self) -> None:
+        self._last: dict[tuple, tuple[Path, bool]] = {}
+        self._now: dict[tuple, tuple[Path, bool]] = {}
+
+    def next_step(self) -> None:
+        """Forget all but the answers of the step that ended."""
+        self._last, self._now = self._now, {}
+
+    def across(self, key: tuple, pose: tuple[float, float, float], length_m: float,
+               width_m: float, path: Path, s_from_m: float, s_to_m: float,
+               swept_half_width_m: float) -> bool:
+        """:func:`across_path`, or its answer of this step or the last for the same inputs
+        (``key`` names the two vehicles; the path must be the same object)."""
+        key = (key, pose, length_m, width_m, s_from_m, s_to_m, swept_half_width_m)
+        got = self._now.get(key) or self._last.get(key)
+        if got is not None and got[0] is path:
+            self._now[key] = got
+            return got[1]
+        answer = across_path(pose, length_m, width_m, path, s_from_m, s_to_m,
+                             swept_half_width_m)
+        self._now[key] = (path, answer)
+        return answer
 
 
 class LinkScene:
@@ -169,13 +213,18 @@ class LinkScene:
         The world's signal states, leaders and poses.
     paths
         Each vehicle's path (for whether one standing is across another's, with ``knows.poses``).
+    memo
+        Answers of whether one standing is across another's path kept from the step before
+        (None: each is computed).
     """
 
     def __init__(self, knows: Knows, links: LinkTable, index: JunctionIndex,
                  passages: Mapping[str, tuple[Passage, ...]],
                  sight: Callable[[str], Sighting | None], reads: WorldReads,
-                 paths: Mapping[str, Path | None] | None = None) -> None:
+                 paths: Mapping[str, Path | None] | None = None,
+                 memo: AcrossMemo | None = None) -> None:
         self.knows = knows
+        self._memo = memo
         self._paths = paths if knows.poses else None
         self._links = links
         self._index = index
@@ -307,9 +356,14 @@ class LinkScene:
             path = self._paths.get(by)
             if path is None or by_s != by_s:  # no path, or not placed on it (NaN)
                 continue
-            out[k] = across_path(self._reads.pose(stand.vehicle_id), stand.length_m,
-                                 stand.width_m, path, by_s, by_s + max(by_d, 0.0) + by_len,
-                                 by_w / 2)
+            pose = self._reads.pose(stand.vehicle_id)
+            s_to = by_s + max(by_d, 0.0) + by_len
+            if self._memo is None:
+                out[k] = across_path(pose, stand.length_m, stand.width_m, path, by_s, s_to,
+                                     by_w / 2)
+            else:
+                out[k] = self._memo.across((stand.vehicle_id, by), pose, stand.length_m,
+                                           stand.width_m, path, by_s, s_to, by_w / 2)
         return out[0], out[1]
 
 
