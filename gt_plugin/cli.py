@@ -129,14 +129,15 @@ def check_output_path(path: Path | None, flag: str, folder: bool = False,
 
 def kernels_cold() -> bool:
     """Whether numba must compile the decision kernels before the first decision: a kernel of
-    ``gt_plugin.game`` without a fresh entry in numba's on-disk cache (none yet, or one made for
+    ``gt_plugin.game`` (or of the SUMO loop's geometry) without a fresh entry in numba's on-disk cache (none yet, or one made for
     another version of its source). Read from numba's cache index, without compiling."""
     import gt_plugin.game.kernels as kernels
     import gt_plugin.game.nplayer as nplayer
+    import gt_plugin.geometry.kernels as geometry
     from numba.core.registry import CPUDispatcher
 
     seen: set[int] = set()
-    for module in (kernels, nplayer):
+    for module in (kernels, nplayer, geometry):
         for f in vars(module).values():
             if not isinstance(f, CPUDispatcher) or id(f) in seen:
                 continue
@@ -163,8 +164,10 @@ def compile_kernels_if_cold(params: GameParams, stream: IO[str] | None = None) -
     print("gt-sumo: compiling the decision kernels (first use of this install, about 30 s; "
           "cached for later runs)", file=out, flush=True)
     from gt_plugin.game import warm_up
+    from gt_plugin.geometry.kernels import warm_up_geometry
 
     warm_up(params)
+    warm_up_geometry()
     return True
 
 

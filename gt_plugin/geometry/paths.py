@@ -13,6 +13,10 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Protocol, Sequence
 
+import numpy as np
+
+from gt_plugin.geometry.kernels import span_distance
+
 __all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "lane_path",
            "find_conflict", "PathError", "centre_s"]
 
@@ -117,6 +121,19 @@ class Path:
         span = self.s[k + 1] - self.s[k]
         f = (s_m - self.s[k]) / span if span > 0 else 0.0
         return x0 + f * (x1 - x0), y0 + f * (y1 - y0), math.atan2(y1 - y0, x1 - x0)
+
+    @cached_property
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        pts = np.asarray(self.points, dtype=float)
+        return (np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1]),
+                np.asarray(self.s, dtype=float))
+
+    def distance_in_span(self, point: Point, s_from_m: float, s_to_m: float
+                         ) -> tuple[float, float]:
+        """(a point's distance to :meth:`piece`'s polyline, its stretch), compiled: equal to
+        ``point_to_polyline_m(point, piece[0])`` and ``piece[1]`` up to rounding."""
+        xs, ys, ss = self._arrays
+        return span_distance(xs, ys, ss, s_from_m, s_to_m, point[0], point[1])
 
     def piece(self, s_from_m: float, s_to_m: float) -> tuple[list[Point], float]:
         """The polyline between two arc lengths (``s_from_m <= s_to_m``), and how far it moves

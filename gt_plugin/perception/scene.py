@@ -22,8 +22,7 @@ import math
 from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
-from gt_plugin.geometry import (Body, ConflictCache, Path, footprint_within_m,
-                                point_to_polyline_m)
+from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
@@ -151,11 +150,10 @@ def across_path(pose: tuple[float, float, float], length_m: float, width_m: floa
     limit = swept_half_width_m + ACROSS_MARGIN_M
     step = 0.5
     n = max(int((s_to_m - s_from_m) / step), 1)
-    piece, stretch = path.piece(s_from_m, s_to_m)
+    centre, stretch = path.distance_in_span(pose[:2], s_from_m, s_to_m)
     # a chord between samples is within half its length of the path, and the footprint within
     # half its diagonal of its centre; the slack absorbs rounding of the samples' positions
     chord = 0.5 * stretch * (s_to_m - s_from_m) / n
-    centre = point_to_polyline_m(pose[:2], piece)
     if centre + chord + BOUND_SLACK_M < limit:
         return True  # every point of the path is within a half chord of the samples' polyline
     if centre - chord - math.hypot(length_m / 2, width_m / 2) - BOUND_SLACK_M >= limit:

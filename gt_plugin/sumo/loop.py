@@ -31,6 +31,7 @@ from gt_plugin.control import policy_kind
 from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import Path, PathError, build_path, lane_path
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
+from gt_plugin.geometry.kernels import warm_up_geometry
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
                                         VehicleSample, cleanup, notify)
 from gt_plugin.paramsets import PAPER, ParamSet
@@ -181,6 +182,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     if end_s is None and world.end_time_s() > 0:
         end_s = world.end_time_s()  # the configuration's <end>: libsumo itself steps past it
     warm_up(options.params.base)
+    warm_up_geometry()
     active = list(listeners)
     games: dict[str, GameVehicle] = {}
     tracks: dict[str, _Track] = {}

@@ -124,11 +124,27 @@ def test_every_pose_in_a_span_is_on_its_piece_and_moves_at_most_the_stretch(s_fr
     assert min(abs(stretch - 1.0 / f), abs(stretch - f)) < 1e-9
 
 
+def test_the_compiled_span_distance_is_the_pieces():
+    """The loop's compiled bound against the piece it stands for, on random paths and spans."""
+    rng = random.Random(8)
+    for _ in range(3000):
+        path = _random_path(rng)
+        end = path.offsets[-1][1] + path.lengths[-1]
+        s_from = rng.uniform(-3.0, end + 3.0)
+        s_to = s_from + rng.choice([0.0, 0.5, rng.uniform(0.0, 40.0)])
+        point = (rng.uniform(-30, 30), rng.uniform(-30, 30))
+        piece, stretch = path.piece(s_from, s_to)
+        got, got_stretch = path.distance_in_span(point, s_from, s_to)
+        assert got == pytest.approx(point_to_polyline_m(point, piece), rel=1e-12, abs=1e-12)
+        assert got_stretch == pytest.approx(stretch, rel=1e-12)
+
+
 def test_a_lane_of_no_length_with_a_shape_has_no_bounded_stretch():
     """Poses jump across a segment of zero arc length: no bound, every answer measured."""
     path = Path(("a", "b"), (("a", 0.0), ("b", 5.0)), (5.0, 0.0),
                 (((0.0, 0.0), (5.0, 0.0)), ((5.0, 0.0), (5.0, 3.0))))
     assert path.piece(1.0, 7.0)[1] == math.inf
+    assert path.distance_in_span((0.0, 0.0), 1.0, 7.0)[1] == math.inf
     for y in (-2.0, 0.5, 2.0, 4.0):
         pose = (7.0, y, 0.0)
         assert across_path(pose, 1.0, 1.0, path, 1.0, 7.0, 0.5) == _by_definition(
