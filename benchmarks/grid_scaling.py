@@ -24,6 +24,7 @@ from pathlib import Path
 
 from benchmarks.traffic_scale import bare, decision_spread, phase_split, plugin
 from gt_plugin.game import warm_up
+from gt_plugin.geometry.kernels import warm_up_geometry
 from gt_plugin.paramsets import load_params
 from gt_plugin.sumo.world import sumo_binary_env
 
@@ -108,6 +109,7 @@ def main() -> int:
     factors = [float(f) for f in args.factors.split(",")]
     sumo_binary_env()
     warm_up(load_params("full-scale").base)
+    warm_up_geometry()
     title = (f"{args.size}x{args.size} grid, {'signals' if args.tls else 'priority'}, share "
              f"{args.share:g}, --policy {args.policy}, {args.duration:g} s")
     print(f"{title}; base demand one trip per {BASE_PERIOD_S:g} s; stepping time, start-up "

@@ -19,6 +19,7 @@ import numpy as np
 
 from gt_plugin.data import shipped_demo
 from gt_plugin.game import GameParams, warm_up
+from gt_plugin.geometry.kernels import warm_up_geometry
 from gt_plugin.measure.fleet import FleetRecorder
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
@@ -74,6 +75,7 @@ def main() -> int:
     sumo_binary_env()
     t = time.perf_counter()
     warm_up(GameParams())
+    warm_up_geometry()
     print(f"start-up (kernel cache load), paid once: {1000 * (time.perf_counter() - t):.0f} ms")
     bare(args.config)
     plugin(args.config)  # warm both paths once

@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 from gt_plugin.game import warm_up
+from gt_plugin.geometry.kernels import warm_up_geometry
 from gt_plugin.measure.listener import StepSnapshot
 from gt_plugin.measure.trace import RUN_PROVENANCE
 from gt_plugin.outputs import RunOutputs
@@ -103,6 +104,7 @@ def main() -> int:
     cfgs = fetch_resco(default_dest(), tuple({n.removesuffix("_unsig") for n in names}))
     sumo_binary_env()
     warm_up(load_params("full-scale").base)
+    warm_up_geometry()
     print(f"{args.duration:g} s of each network from its begin; game vehicles: --share S "
           f"--params full-scale --scale 1 --policy {args.policy}; stepping time, start-up left "
           "out")
