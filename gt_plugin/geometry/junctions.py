@@ -212,16 +212,15 @@ class JunctionIndex:
     def add(self, vehicle_id: str, passage: Passage, to_start_m: float) -> None:
         if self._lists:
             self._lists.clear()
-        occ = Occupant(vehicle_id, passage, to_start_m)
         link = passage.link
         if to_start_m <= 0:
-            self._inside[link.junction].append(occ)
+            self._inside[link.junction].append(Occupant(vehicle_id, passage, to_start_m))
             return
         lanes = self._front[link.junction]
         cur = lanes.get(link.from_lane)
         if cur is None or to_start_m < cur.to_start_m or (
                 to_start_m == cur.to_start_m and vehicle_id < cur.vehicle_id):
-            lanes[link.from_lane] = occ
+            lanes[link.from_lane] = Occupant(vehicle_id, passage, to_start_m)
 
     def at(self, junction: str) -> tuple[Occupant, ...]:
         """Every occupant of the junction: those inside, then the front approacher of each lane."""

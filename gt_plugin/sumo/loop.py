@@ -79,10 +79,13 @@ class LoopOptions:
 
 @dataclass
 class _Track:
-    """A vehicle's path and the links it takes (None: a route the loop cannot follow)."""
+    """A vehicle's path and the links it takes (None: a route the loop cannot follow), and the
+    first of them it has not left (the ones before stay behind it: its place only grows along
+    one path)."""
 
     path: Path | None
     passages: tuple[Passage, ...] = ()
+    first: int = 0
 
 
 class _Here(NamedTuple):
@@ -245,7 +248,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             t1 = clock()
             ns["read"] += t1 - t0
             t0 = t1
-        here, index = _index(obs, tracks, widest, scale)
+        here, index = _index(obs, tracks, passages, widest, scale)
         if clock:
             t1 = clock()
             ns["index"] += t1 - t0
@@ -335,10 +338,11 @@ def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
     return g
 
 
-def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track], p: GameParams,
+def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
+           ahead: dict[str, tuple[Passage, ...]], p: GameParams,
            scale: float) -> tuple[dict[str, _Here], JunctionIndex]:
     """Every vehicle's place on its path, and the junctions it can reach within the horizon of
-    the widest game model ``p``."""
+    the widest game model ``p``; ``ahead`` gets each vehicle's passages not yet left."""
     # the widest model's reach (``reach_m`` unrolled: v T dt + a_max dt^2 T (T + 1) / 2), plus
     # the collision term's range; a footprint of slack is added per vehicle
     horizon_s = p.horizon_steps * p.dt_s
@@ -357,10 +361,21 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track], p: Gam
         length = o.length_m
         reach = o.speed_mps * horizon_s + fixed + length
         here[vid] = _Here(s, reach)
-        for pas in tr.passages:
-            ahead = pas.s_start_m - s
-            if ahead > reach:
+        # passages left behind (rear past the chain's end) are a prefix: skip it, kept from the
+        # step before (moved back should the vehicle ever be behind one again)
+        passes = tr.passages
+        k = first = tr.first
+        while k > 0 and passes[k - 1].s_start_m + passes[k - 1].link.length_m + length >= s:
+            k -= 1
+        while k < len(passes) and passes[k].s_start_m + passes[k].link.length_m + length < s:
+            k += 1
+        if k != first:
+            tr.first = k
+            ahead[vid] = passes[k:]
+        for n in range(k, len(passes)):
+            pas = passes[n]
+            to_start = pas.s_start_m - s
+            if to_start > reach:
                 break
-            if pas.s_start_m + pas.link.length_m + length >= s:
-                index.add(vid, pas, ahead)
+            index.add(vid, pas, to_start)
     return here, index
