@@ -1,0 +1,53 @@
+"""The loop's junction index skips each vehicle's passages already left, kept from the step
+before: the index and the passages ahead are the ones the whole path gives, whichever way the
+vehicle's place moves (forward as in SUMO, or back, which SUMO never does), on a hand-made path
+(no simulation)."""
+
+from __future__ import annotations
+
+import random
+
+from gt_plugin.game import GameParams
+from gt_plugin.geometry import Path
+from gt_plugin.geometry.junctions import JunctionIndex, Link, Passage
+from gt_plugin.sumo.loop import _index, _Track
+from gt_plugin.sumo.world import VehicleObservation
+
+LENGTH_M = 5.0
+CHAIN_M = 15.0
+PATH = Path(("L",), (("L", 0.0),), (2000.0,), (((0.0, 0.0), (2000.0, 0.0)),))
+PASSAGES = tuple(Passage(Link(k, f"J{k % 3}", f"a{k}", (f":J{k % 3}_{k}_0",), f"b{k}", CHAIN_M,
+                              True, False), 100.0 + 60.0 * k) for k in range(12))
+
+
+def _naive(s: float, reach: float) -> tuple[JunctionIndex, tuple[Passage, ...]]:
+    """Every passage of the path looked at, as the index is defined."""
+    index = JunctionIndex()
+    for pas in PASSAGES:
+        if pas.s_start_m - s > reach:
+            break
+        if pas.s_end_m + LENGTH_M >= s:
+            index.add("v", pas, pas.s_start_m - s)
+    return index, tuple(p for p in PASSAGES if p.s_end_m + LENGTH_M >= s)
+
+
+def test_the_index_and_the_passages_ahead_are_the_whole_paths_at_every_step():
+    rng = random.Random(3)
+    params = GameParams()
+    track = _Track(PATH, PASSAGES)
+    ahead = {"v": PASSAGES}
+    s = 0.0
+    for step in range(600):
+        back = -70.0 if step % 97 == 96 else 0.0  # behind a passage it had left
+        s = max(s + back + rng.choice([0.0, 0.4, 1.3, 4.0, 25.0]), -LENGTH_M)
+        speed = rng.choice([0.0, 3.0, 13.9])
+        lane_pos = s + LENGTH_M / 2  # the centre's place is the front less half the length
+        obs = {"v": VehicleObservation("v", "L", lane_pos, speed, 0.0, 0.0, 0.0, 0.0, LENGTH_M,
+                                       1.8)}
+        here, index = _index(obs, {"v": track}, ahead, params, 1.0)
+        want_index, want_ahead = _naive(here["v"].s_m, here["v"].reach_m)
+        assert abs(here["v"].s_m - s) < 1e-9
+        for j in ("J0", "J1", "J2"):
+            assert index.at(j) == want_index.at(j), (step, s, j)
+        assert ahead["v"] == want_ahead, (step, s)
+    assert track.first > 0  # it did skip
