@@ -129,8 +129,9 @@ def check_output_path(path: Path | None, flag: str, folder: bool = False,
 
 def kernels_cold() -> bool:
     """Whether numba must compile the decision kernels before the first decision: a kernel of
-    ``gt_plugin.game`` (or of the SUMO loop's geometry) without a fresh entry in numba's on-disk cache (none yet, or one made for
-    another version of its source). Read from numba's cache index, without compiling."""
+    ``gt_plugin.game`` (or of the SUMO loop's geometry, ``gt_plugin.geometry.kernels``) without a
+    fresh entry in numba's on-disk cache (none yet, or one made for another version of its
+    source). Read from numba's cache index, without compiling."""
     import gt_plugin.game.kernels as kernels
     import gt_plugin.game.nplayer as nplayer
     import gt_plugin.geometry.kernels as geometry

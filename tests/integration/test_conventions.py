@@ -215,8 +215,9 @@ def test_the_kernel_notice_is_read_from_numbas_cache(tmp_path):
                           env=env, timeout=120)
     assert cold.stdout.strip() == "True", cold.stderr
     warm = subprocess.run([sys.executable, "-c", "from gt_plugin.game import GameParams, warm_up;"
-                           " warm_up(GameParams()); " + code], capture_output=True, text=True,
-                          cwd=ROOT, timeout=300)
+                           " from gt_plugin.geometry.kernels import warm_up_geometry;"
+                           " warm_up(GameParams()); warm_up_geometry(); " + code],
+                          capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert warm.stdout.strip() == "False", warm.stderr
 
 
