@@ -39,7 +39,7 @@ def pose(distance_m: float, approach_angle_rad: float) -> tuple[float, float, fl
     return distance_m * ex, distance_m * ey, approach_angle_rad + math.pi
 
 
-_ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
+ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
 
 def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float, float]]:
@@ -142,7 +142,7 @@ def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
         return False
     # a segment whose centre distance less the half diagonal is beyond the limit (with a margin
     # for rounding) is beyond it from every edge too: only the others can decide
-    near_ones = np.flatnonzero(to_centre - diagonal < limit_m + _ROUNDING_M).tolist()
+    near_ones = np.flatnonzero(to_centre - diagonal < limit_m + ROUNDING_M).tolist()
     h = pose_xyh[2]
     c, s = math.cos(h), math.sin(h)
     hl, hw = body.length_m / 2, body.width_m / 2

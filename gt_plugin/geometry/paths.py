@@ -58,8 +58,8 @@ class Path:
         Each lane's shape (its polyline vertices).
     points, s
         Polyline vertices and their arc lengths (scaled per lane to lane-position units);
-        ``lane_of_segment[k]`` is the lane of segment k. Computed when first asked for: the
-        SUMO loop never needs them, conflict finding and the hil stage's poses do.
+        ``lane_of_segment[k]`` is the lane of segment k. Computed when first asked for (conflict
+        finding, the hil stage's poses, whether a standing car is across the path).
     """
 
     lanes: tuple[str, ...]

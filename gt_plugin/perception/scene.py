@@ -23,11 +23,12 @@ from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
 from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
+from gt_plugin.geometry.footprint import ROUNDING_M
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
-__all__ = ["Meeting", "Look", "Scene", "WorldReads", "AcrossMemo", "LinkScene", "PathScene", "PairScene",
-           "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
+__all__ = ["Meeting", "Look", "Scene", "WorldReads", "AcrossMemo", "LinkScene", "PathScene",
+           "PairScene", "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
 
 BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
 
@@ -135,14 +136,14 @@ class WorldReads(Protocol):
 
 
 ACROSS_MARGIN_M = 0.25  # [m] a standing footprint this close to a path's swept width is in it
-BOUND_SLACK_M = 1e-6  # [m] rounding allowance of across_path's quick decision
 STANDING_MPS = 0.1  # world units: below this a vehicle stands (the policies' REST_SPEED_MPS)
 
 
 def across_path(pose: tuple[float, float, float], length_m: float, width_m: float, path: Path,
                 s_from_m: float, s_to_m: float, swept_half_width_m: float) -> bool:
-    """Whether a footprint standing at ``pose`` is across ``path`` between two arc lengths: its
-    distance to the path's centreline is below the half width the path's vehicle sweeps.
+    """Whether a footprint standing at ``pose`` is across ``path`` between two arc lengths
+    (``s_from_m <= s_to_m``): its distance to the path's centreline is below the half width the
+    path's vehicle sweeps.
 
     The centreline is sampled every half metre or less. Where the centre's distance to the path's
     own polyline decides the question whatever the samples (the common case: a footprint far
@@ -150,13 +151,16 @@ def across_path(pose: tuple[float, float, float], length_m: float, width_m: floa
     limit = swept_half_width_m + ACROSS_MARGIN_M
     step = 0.5
     n = max(int((s_to_m - s_from_m) / step), 1)
-    centre, stretch = path.distance_in_span(pose[:2], s_from_m, s_to_m)
+    # the last sample may land an ulp past s_to (past a vertex where the poses jump): the bound
+    # covers every sample
+    s_last = s_from_m + n * (s_to_m - s_from_m) / n
+    centre, stretch = path.distance_in_span(pose[:2], s_from_m, max(s_to_m, s_last))
     # a chord between samples is within half its length of the path, and the footprint within
     # half its diagonal of its centre; the slack absorbs rounding of the samples' positions
-    chord = 0.5 * stretch * (s_to_m - s_from_m) / n
-    if centre + chord + BOUND_SLACK_M < limit:
+    half_chord = 0.5 * stretch * (s_to_m - s_from_m) / n
+    if centre + half_chord + ROUNDING_M < limit:
         return True  # every point of the path is within a half chord of the samples' polyline
-    if centre - chord - math.hypot(length_m / 2, width_m / 2) - BOUND_SLACK_M >= limit:
+    if centre - half_chord - math.hypot(length_m / 2, width_m / 2) - ROUNDING_M >= limit:
         return False
     pts = [path.pose_at(s_from_m + k * (s_to_m - s_from_m) / n)[:2] for k in range(n + 1)]
     return footprint_within_m(pose, Body(length_m, width_m), pts, limit)

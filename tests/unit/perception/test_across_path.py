@@ -40,6 +40,8 @@ def _path(shapes: list[list[tuple[float, float]]], stretch: list[float]) -> Path
 
 
 def _random_path(rng: random.Random) -> Path:
+    """Lanes of random polylines, their lengths their shapes' times a factor; now and then a
+    repeated vertex, or a lane of length 0 with a shape (the poses jump across it)."""
     x, y, h = 0.0, 0.0, rng.uniform(-math.pi, math.pi)
     shapes = []
     for _ in range(rng.randint(1, 3)):
@@ -47,17 +49,26 @@ def _random_path(rng: random.Random) -> Path:
         for _ in range(rng.randint(1, 5)):
             h += rng.choice([0.0, rng.uniform(-1.6, 1.6)])
             step = rng.choice([0.3, 1.0, 4.0, rng.uniform(0.05, 12.0)])
+            if rng.random() < 0.05:
+                step = 0.0
             x, y = x + step * math.cos(h), y + step * math.sin(h)
             shape.append((x, y))
         shapes.append(shape)
-    return _path(shapes, [rng.choice([1.0, rng.uniform(0.6, 1.6)]) for _ in shapes])
+    factors = [rng.choice([1.0, rng.uniform(0.6, 1.6), 0.0 if rng.random() < 0.1 else 1.0])
+               for _ in shapes]
+    return _path(shapes, factors)
 
 
-def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses():
+def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses(monkeypatch):
     """20,000 cases around random lane paths, most of them near the limit (a footprint put at a
     random point of the path and pushed out by about the limit, where the bounds decide least)."""
+    import gt_plugin.perception.scene as scene
+
+    measured = []
+    real = scene.footprint_within_m
+    monkeypatch.setattr(scene, "footprint_within_m",
+                        lambda *a: measured.append(1) or real(*a))
     rng = random.Random(5)
-    quick = 0
     for _ in range(20_000):
         path = _random_path(rng)
         end = path.offsets[-1][1] + path.lengths[-1]
@@ -74,9 +85,22 @@ def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses():
         got = across_path(pose, length, width, path, s_from, s_to, half)
         assert got == _by_definition(pose, length, width, path, s_from, s_to, half), (
             pose, length, width, path, s_from, s_to, half)
-        piece, _ = path.piece(s_from, s_to)
-        quick += abs(point_to_polyline_m(pose[:2], piece) - half - ACROSS_MARGIN_M) > 3.0
-    assert quick > 2_000  # both kinds of case were drawn: decided quickly and measured
+    assert 2_000 < len(measured) < 18_000  # both kinds were drawn: decided by a bound, measured
+
+
+def test_a_last_sample_an_ulp_past_the_span_beyond_a_jump_is_covered():
+    """``s_from + n (s_to - s_from) / n`` may round past ``s_to``: with ``s_to`` an ulp before a
+    lane of no length (the poses jump 5 m there), the last sample is beyond the jump, next to
+    the footprint; a bound over the span alone would miss it (found in review)."""
+    path = Path(("a", "b", "c"), (("a", 0.0), ("b", 10.0), ("c", 10.0)), (10.0, 0.0, 10.0),
+                (((0.0, 0.0), (10.0, 0.0)), ((10.0, 0.0), (10.0, 5.0)),
+                 ((10.0, 5.0), (20.0, 5.0))))
+    s_from, s_to = 3.3911126234860385, math.nextafter(10.0, 0.0)
+    n = max(int((s_to - s_from) / 0.5), 1)
+    assert s_from + n * (s_to - s_from) / n >= 10.0  # the premise: past the jump
+    pose = (10.5, 5.0, 0.0)
+    assert _by_definition(pose, 1.0, 1.0, path, s_from, s_to, 0.5)
+    assert across_path(pose, 1.0, 1.0, path, s_from, s_to, 0.5)
 
 
 # a right-angle corner at (10, 0); samples from 0.25 every 0.5 m land at 9.75 and 10.25, whose
@@ -151,18 +175,28 @@ def test_a_lane_of_no_length_with_a_shape_has_no_bounded_stretch():
             pose, 1.0, 1.0, path, 1.0, 7.0, 0.5)
 
 
-def test_the_memo_answers_as_across_path_and_never_for_another_path():
-    """The same two vehicles and inputs, but a path rebuilt with another shape: measured anew."""
+def test_the_memo_answers_as_across_path_and_never_for_another_path(monkeypatch):
+    """The same two vehicles and inputs, but a path rebuilt with another shape: measured anew;
+    an answer not asked for a whole step is forgotten."""
+    import gt_plugin.perception.scene as scene
+
+    computed = []
+    real = scene.across_path
+    monkeypatch.setattr(scene, "across_path", lambda *a: computed.append(1) or real(*a))
     straight = _path([[(0.0, 0.0), (20.0, 0.0)]], [1.0])
     moved = _path([[(0.0, 6.0), (20.0, 6.0)]], [1.0])
     memo = AcrossMemo()
     pose = (10.0, 1.0, 0.0)
     args = (pose, 4.5, 1.8, straight, 0.0, 20.0, 1.0)
-    assert memo.across(("a", "b"), *args) is across_path(*args) is True
+    assert memo.across(("a", "b"), *args) is real(*args) is True
+    assert len(computed) == 1
     memo.next_step()
     assert memo.across(("a", "b"), *args) is True
+    assert len(computed) == 1  # the step before's answer
     moved_args = (pose, 4.5, 1.8, moved, 0.0, 20.0, 1.0)
-    assert memo.across(("a", "b"), *moved_args) is across_path(*moved_args) is False
+    assert memo.across(("a", "b"), *moved_args) is real(*moved_args) is False
+    assert len(computed) == 2
     memo.next_step()
     memo.next_step()  # two steps unasked: forgotten, measured again
     assert memo.across(("a", "b"), *args) is True
+    assert len(computed) == 3
