@@ -37,13 +37,15 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
-    """Compile the decision kernels once, before any test: on a cold cache (a fresh clone) each
+    """Compile the decision (and geometry) kernels once, before any test: on a cold cache (a fresh clone) each
     command's first run would add its one-line compile notice to stderr, which the tests of
     one-line errors count. The notice itself is tested on an install of its own
     (tests/integration/test_install.py)."""
     from gt_plugin.game import GameParams, warm_up
+    from gt_plugin.geometry.kernels import warm_up_geometry
 
     warm_up(GameParams())
+    warm_up_geometry()  # the SUMO loop's kernels: the notice counts them too
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
