@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m",
-           "footprint_within_m", "point_to_polyline_m"]
+           "footprint_within_m"]
 
 
 @dataclass(frozen=True)
@@ -88,11 +88,6 @@ def _pt_seg(p: tuple[float, float], a: tuple[float, float], b: tuple[float, floa
     return math.hypot(p[0] - (a[0] + f * dx), p[1] - (a[1] + f * dy))
 
 
-def point_to_polyline_m(point: tuple[float, float], points: list[tuple[float, float]]) -> float:
-    """Shortest distance from a point to a polyline of at least two vertices [m]."""
-    return min(_pt_seg(point, a, b) for a, b in zip(points, points[1:]))
-
-
 def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
                             points: list[tuple[float, float]]) -> float:
     """Shortest distance from a rectangular footprint to a polyline [m] (0 where they cross):
@@ -143,19 +138,5 @@ def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
     # a segment whose centre distance less the half diagonal is beyond the limit (with a margin
     # for rounding) is beyond it from every edge too: only the others can decide
     near_ones = np.flatnonzero(to_centre - diagonal < limit_m + ROUNDING_M).tolist()
-    h = pose_xyh[2]
-    c, s = math.cos(h), math.sin(h)
-    hl, hw = body.length_m / 2, body.width_m / 2
-    for k in near_ones:  # a stretch of the path inside the footprint: distance 0
-        for px, py in (points[k], points[k + 1]):
-            u, v = (px - x) * c + (py - y) * s, -(px - x) * s + (py - y) * c
-            if abs(u) <= hl and abs(v) <= hw:
-                return 0.0 < limit_m
-    r = _corners(x, y, h, body)
-    edges = list(zip(r, r[1:] + r[:1]))
-    for k in near_ones:
-        a_k, b_k = points[k], points[k + 1]
-        for e0, e1 in edges:
-            if _seg_seg(e0, e1, a_k, b_k) < limit_m:
-                return True
-    return False
+    return any(footprint_to_polyline_m(pose_xyh, body, [points[k], points[k + 1]]) < limit_m
+               for k in near_ones)

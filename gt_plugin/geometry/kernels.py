@@ -1,9 +1,8 @@
 """Compiled (numba) geometry for the SUMO loop's hot path: a point's distance to a stretch of a
 path, the quick bound of :func:`gt_plugin.perception.scene.across_path`.
 
-Pure (numpy and numba). The same arithmetic as :meth:`gt_plugin.geometry.Path.piece` and
-:func:`gt_plugin.geometry.point_to_polyline_m`, up to rounding (a square root for ``hypot``):
-the bound it feeds allows for that.
+Pure (numpy and numba). ``Path.pose_at``'s interpolation, with a square root for ``hypot``
+(rounding the bound it feeds allows for).
 """
 
 from __future__ import annotations
@@ -41,9 +40,8 @@ def _to_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float
 @_compile
 def span_distance(xs: np.ndarray, ys: np.ndarray, ss: np.ndarray, s_from_m: float,
                   s_to_m: float, px: float, py: float) -> tuple[float, float]:
-    """(the point's distance to the path between two arc lengths, the stretch there): what
-    ``point_to_polyline_m(point, *path.piece(s_from_m, s_to_m)[:1])`` and ``piece``'s stretch
-    give, from the path's vertices ``xs, ys`` at arc lengths ``ss``."""
+    """:meth:`gt_plugin.geometry.Path.distance_in_span` from the path's vertices ``xs, ys`` at
+    arc lengths ``ss``."""
     last = len(ss) - 2
     lo = min(max(np.searchsorted(ss, s_from_m, side="right") - 1, 0), last)
     hi = min(max(np.searchsorted(ss, s_to_m, side="right") - 1, 0), last)

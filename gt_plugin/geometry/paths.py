@@ -130,42 +130,15 @@ class Path:
 
     def distance_in_span(self, point: Point, s_from_m: float, s_to_m: float
                          ) -> tuple[float, float]:
-        """(a point's distance to :meth:`piece`'s polyline, its stretch), compiled: equal to
-        ``point_to_polyline_m(point, piece[0])`` and ``piece[1]`` up to rounding."""
+        """A point's distance to the path between two arc lengths (``s_from_m <= s_to_m``): to
+        the polyline through the :meth:`pose_at` points at both (extrapolated past the ends) and
+        the vertices between, on which every ``pose_at`` point of the span lies; and the
+        stretch there, the largest ratio of a segment's length in the plane to its arc length
+        over the segments the span uses (inf where a segment of no arc length has a length: the
+        poses jump), so that two poses ``ds`` apart in the span are at most ``stretch * ds``
+        apart (:func:`gt_plugin.geometry.kernels.span_distance`)."""
         xs, ys, ss = self._arrays
         return span_distance(xs, ys, ss, s_from_m, s_to_m, point[0], point[1])
-
-    def piece(self, s_from_m: float, s_to_m: float) -> tuple[list[Point], float]:
-        """The polyline between two arc lengths (``s_from_m <= s_to_m``), and how far it moves
-        per metre of arc length.
-
-        Returns
-        -------
-        points
-            The points at both arc lengths (as :meth:`pose_at` gives them, extrapolated past the
-            ends) and the vertices between: every :meth:`pose_at` point in the span is on it.
-        stretch
-            The largest ratio of a segment's length in the plane to its arc length over the
-            segments the span uses (inf where a segment of no arc length has a length: the
-            poses jump there); two poses ``ds`` apart in the span are at most ``stretch * ds``
-            apart.
-        """
-        s, pts = self.s, self.points
-        last = len(s) - 2
-        lo = min(max(bisect.bisect_right(s, s_from_m) - 1, 0), last)
-        hi = min(max(bisect.bisect_right(s, s_to_m) - 1, 0), last)
-        out = [self.pose_at(s_from_m)[:2]]
-        out.extend(pts[lo + 1:hi + 1])
-        out.append(self.pose_at(s_to_m)[:2])
-        stretch = 0.0
-        for k in range(lo, hi + 1):
-            length = math.dist(pts[k], pts[k + 1])
-            span = s[k + 1] - s[k]
-            if span > 0:
-                stretch = max(stretch, length / span)
-            elif length > 0:
-                return out, math.inf
-        return out, stretch
 
 
 @dataclass(frozen=True)

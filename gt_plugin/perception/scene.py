@@ -27,7 +27,7 @@ from gt_plugin.geometry.footprint import ROUNDING_M
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
-__all__ = ["Meeting", "Look", "Scene", "WorldReads", "AcrossMemo", "LinkScene", "PathScene",
+__all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene",
            "PairScene", "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
 
 BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
@@ -166,35 +166,6 @@ def across_path(pose: tuple[float, float, float], length_m: float, width_m: floa
     return footprint_within_m(pose, Body(length_m, width_m), pts, limit)
 
 
-class AcrossMemo:
-    """:func:`across_path`'s answers kept for one step: a vehicle standing still meets the same
-    others from the same place step after step, with exactly the same inputs, so the answer of
-    the step before is the answer (kept by the SUMO loop across steps)."""
-
-    def __init__(self) -> None:
-        self._last: dict[tuple, tuple[Path, bool]] = {}
-        self._now: dict[tuple, tuple[Path, bool]] = {}
-
-    def next_step(self) -> None:
-        """Forget all but the answers of the step that ended."""
-        self._last, self._now = self._now, {}
-
-    def across(self, key: tuple, pose: tuple[float, float, float], length_m: float,
-               width_m: float, path: Path, s_from_m: float, s_to_m: float,
-               swept_half_width_m: float) -> bool:
-        """:func:`across_path`, or its answer of this step or the last for the same inputs
-        (``key`` names the two vehicles; the path must be the same object)."""
-        key = (key, pose, length_m, width_m, s_from_m, s_to_m, swept_half_width_m)
-        got = self._now.get(key) or self._last.get(key)
-        if got is not None and got[0] is path:
-            self._now[key] = got
-            return got[1]
-        answer = across_path(pose, length_m, width_m, path, s_from_m, s_to_m,
-                             swept_half_width_m)
-        self._now[key] = (path, answer)
-        return answer
-
-
 class LinkScene:
     """Vehicles on paths through a network's lanes, indexed at the junctions they will use.
 
@@ -215,18 +186,13 @@ class LinkScene:
         The world's signal states, leaders and poses.
     paths
         Each vehicle's path (for whether one standing is across another's, with ``knows.poses``).
-    memo
-        Answers of whether one standing is across another's path kept from the step before
-        (None: each is computed).
     """
 
     def __init__(self, knows: Knows, links: LinkTable, index: JunctionIndex,
                  passages: Mapping[str, tuple[Passage, ...]],
                  sight: Callable[[str], Sighting | None], reads: WorldReads,
-                 paths: Mapping[str, Path | None] | None = None,
-                 memo: AcrossMemo | None = None) -> None:
+                 paths: Mapping[str, Path | None] | None = None) -> None:
         self.knows = knows
-        self._memo = memo
         self._paths = paths if knows.poses else None
         self._links = links
         self._index = index
@@ -358,14 +324,9 @@ class LinkScene:
             path = self._paths.get(by)
             if path is None or by_s != by_s:  # no path, or not placed on it (NaN)
                 continue
-            pose = self._reads.pose(stand.vehicle_id)
-            s_to = by_s + max(by_d, 0.0) + by_len
-            if self._memo is None:
-                out[k] = across_path(pose, stand.length_m, stand.width_m, path, by_s, s_to,
-                                     by_w / 2)
-            else:
-                out[k] = self._memo.across((stand.vehicle_id, by), pose, stand.length_m,
-                                           stand.width_m, path, by_s, s_to, by_w / 2)
+            out[k] = across_path(self._reads.pose(stand.vehicle_id), stand.length_m,
+                                 stand.width_m, path, by_s, by_s + max(by_d, 0.0) + by_len,
+                                 by_w / 2)
         return out[0], out[1]
 
 

@@ -37,7 +37,6 @@ from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapsh
 from gt_plugin.paramsets import PAPER, ParamSet
 from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkScene, Sighting,
                                   register_game_vehicle, view_of)
-from gt_plugin.perception.scene import AcrossMemo
 from gt_plugin.specs import parse_spec
 from gt_plugin.sumo.junction_model import JunctionModelShare
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
@@ -196,7 +195,6 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
     widest = options.params.base  # the widest reach any game vehicle's model has
     share = JunctionModelShare(world)
-    memo = AcrossMemo()
     clock = time.perf_counter_ns if phases is not None else None
     ns = phases.ns if phases is not None else {}
 
@@ -269,8 +267,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
                             o.width_m, o.lane_id, False, k)
 
-        memo.next_step()
-        scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world, paths, memo)
+        scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world, paths)
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
             if clock:

@@ -1,11 +1,12 @@
 """Whether a footprint standing still is across another vehicle's path (``across_path``): the quick
 decisions from the centre's distance to the path give the answer of the definition (the path
 sampled every half metre or less, the footprint's distance to the samples' polyline against the
-limit), on random paths and poses and on the corners where the samples cut the path; and the memo
-of answers kept from the step before (no SUMO)."""
+limit), on random paths and poses and on the corners where the samples cut the path; and the
+compiled distance the bound reads against the span's polyline written out (no SUMO)."""
 
 from __future__ import annotations
 
+import bisect
 import math
 import random
 
@@ -13,8 +14,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gt_plugin.geometry import Body, Path, footprint_to_polyline_m, point_to_polyline_m
-from gt_plugin.perception.scene import ACROSS_MARGIN_M, AcrossMemo, across_path
+from gt_plugin.geometry import Body, Path, footprint_to_polyline_m
+from gt_plugin.perception.scene import ACROSS_MARGIN_M, across_path
 
 
 def _by_definition(pose, length_m, width_m, path, s_from, s_to, half_width_m) -> bool:
@@ -24,6 +25,35 @@ def _by_definition(pose, length_m, width_m, path, s_from, s_to, half_width_m) ->
     samples = [path.pose_at(s_from + k * (s_to - s_from) / n)[:2] for k in range(n + 1)]
     return footprint_to_polyline_m(pose, Body(length_m, width_m), samples) \
         < half_width_m + ACROSS_MARGIN_M
+
+
+def _to_polyline(p: tuple[float, float], pts: list[tuple[float, float]]) -> float:
+    """A point's distance to a polyline (each segment's nearest point)."""
+    best = math.inf
+    for (ax, ay), (bx, by) in zip(pts, pts[1:]):
+        dx, dy = bx - ax, by - ay
+        span = dx * dx + dy * dy
+        f = 0.0 if span == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / span))
+        best = min(best, math.hypot(p[0] - ax - f * dx, p[1] - ay - f * dy))
+    return best
+
+
+def _piece(path: Path, s_from: float, s_to: float) -> tuple[list[tuple[float, float]], float]:
+    """The span's polyline (the poses at both ends, the vertices between) and its stretch (the
+    largest plane length per arc length of the segments it uses; inf across a jump)."""
+    s, pts = path.s, path.points
+    last = len(s) - 2
+    lo = min(max(bisect.bisect_right(s, s_from) - 1, 0), last)
+    hi = min(max(bisect.bisect_right(s, s_to) - 1, 0), last)
+    out = [path.pose_at(s_from)[:2], *pts[lo + 1:hi + 1], path.pose_at(s_to)[:2]]
+    stretch = 0.0
+    for k in range(lo, hi + 1):
+        length, span = math.dist(pts[k], pts[k + 1]), s[k + 1] - s[k]
+        if span > 0:
+            stretch = max(stretch, length / span)
+        elif length > 0:
+            return out, math.inf
+    return out, stretch
 
 
 def _path(shapes: list[list[tuple[float, float]]], stretch: list[float]) -> Path:
@@ -116,7 +146,7 @@ def test_just_outside_a_corner_the_samples_are_farther_than_the_path(outside):
     a = outside / math.sqrt(2)
     pose = (10.0 + a, -a, 0.3)
     limit = outside + 0.09
-    assert point_to_polyline_m(pose[:2], CORNER.piece(0.25, 20.25)[0]) < limit  # the premise
+    assert _to_polyline(pose[:2], _piece(CORNER, 0.25, 20.25)[0]) < limit  # the premise
     assert not _by_definition(pose, *TINY, CORNER, 0.25, 20.25, limit - ACROSS_MARGIN_M)
     assert not across_path(pose, *TINY, CORNER, 0.25, 20.25, limit - ACROSS_MARGIN_M)
 
@@ -126,30 +156,32 @@ def test_inside_a_corner_the_samples_are_nearer_than_the_path():
     while the path is 0.125 m away."""
     pose = (10.0 - 0.125, 0.125, 0.0)
     limit = 0.06
-    assert point_to_polyline_m(pose[:2], CORNER.piece(0.25, 20.25)[0]) > limit  # the premise
+    assert _to_polyline(pose[:2], _piece(CORNER, 0.25, 20.25)[0]) > limit  # the premise
     assert _by_definition(pose, *TINY, CORNER, 0.25, 20.25, limit - ACROSS_MARGIN_M + 1e-12)
     assert across_path(pose, *TINY, CORNER, 0.25, 20.25, limit - ACROSS_MARGIN_M + 1e-12)
 
 
 @given(st.floats(-5.0, 40.0), st.floats(0.0, 30.0), st.floats(0.5, 1.5))
 @settings(max_examples=300, deadline=None)
-def test_every_pose_in_a_span_is_on_its_piece_and_moves_at_most_the_stretch(s_from, span, f):
+def test_every_pose_in_a_span_is_on_it_and_moves_at_most_the_stretch(s_from, span, f):
+    """What the bound rests on, asked of the compiled distance itself."""
     path = _path([[(0.0, 0.0), (3.0, 4.0), (3.0, 9.0)], [(3.0, 9.0), (-2.0, 9.0), (-2.0, 14.0)]],
                  [f, 1.0 / f])
     s_to = s_from + span
-    piece, stretch = path.piece(s_from, s_to)
     ss = [s_from + span * k / 50 for k in range(51)]
     poses = [path.pose_at(s)[:2] for s in ss]
+    stretch = path.distance_in_span(poses[0], s_from, s_to)[1]
     for p in poses:
-        assert point_to_polyline_m(p, piece) < 1e-9
+        assert path.distance_in_span(p, s_from, s_to)[0] < 1e-9
     for (p, q), (s, t) in zip(zip(poses, poses[1:]), zip(ss, ss[1:])):
         assert math.dist(p, q) <= stretch * (t - s) + 1e-9
     # a lane of length f times its shape's moves 1/f per metre of arc length
     assert min(abs(stretch - 1.0 / f), abs(stretch - f)) < 1e-9
 
 
-def test_the_compiled_span_distance_is_the_pieces():
-    """The loop's compiled bound against the piece it stands for, on random paths and spans."""
+def test_the_compiled_span_distance_is_the_spans_polyline():
+    """The loop's compiled bound against the span's polyline written out, on random paths and
+    spans."""
     rng = random.Random(8)
     for _ in range(3000):
         path = _random_path(rng)
@@ -157,9 +189,9 @@ def test_the_compiled_span_distance_is_the_pieces():
         s_from = rng.uniform(-3.0, end + 3.0)
         s_to = s_from + rng.choice([0.0, 0.5, rng.uniform(0.0, 40.0)])
         point = (rng.uniform(-30, 30), rng.uniform(-30, 30))
-        piece, stretch = path.piece(s_from, s_to)
+        piece, stretch = _piece(path, s_from, s_to)
         got, got_stretch = path.distance_in_span(point, s_from, s_to)
-        assert got == pytest.approx(point_to_polyline_m(point, piece), rel=1e-12, abs=1e-12)
+        assert got == pytest.approx(_to_polyline(point, piece), rel=1e-12, abs=1e-12)
         assert got_stretch == pytest.approx(stretch, rel=1e-12)
 
 
@@ -167,36 +199,9 @@ def test_a_lane_of_no_length_with_a_shape_has_no_bounded_stretch():
     """Poses jump across a segment of zero arc length: no bound, every answer measured."""
     path = Path(("a", "b"), (("a", 0.0), ("b", 5.0)), (5.0, 0.0),
                 (((0.0, 0.0), (5.0, 0.0)), ((5.0, 0.0), (5.0, 3.0))))
-    assert path.piece(1.0, 7.0)[1] == math.inf
+    assert _piece(path, 1.0, 7.0)[1] == math.inf
     assert path.distance_in_span((0.0, 0.0), 1.0, 7.0)[1] == math.inf
     for y in (-2.0, 0.5, 2.0, 4.0):
         pose = (7.0, y, 0.0)
         assert across_path(pose, 1.0, 1.0, path, 1.0, 7.0, 0.5) == _by_definition(
             pose, 1.0, 1.0, path, 1.0, 7.0, 0.5)
-
-
-def test_the_memo_answers_as_across_path_and_never_for_another_path(monkeypatch):
-    """The same two vehicles and inputs, but a path rebuilt with another shape: measured anew;
-    an answer not asked for a whole step is forgotten."""
-    import gt_plugin.perception.scene as scene
-
-    computed = []
-    real = scene.across_path
-    monkeypatch.setattr(scene, "across_path", lambda *a: computed.append(1) or real(*a))
-    straight = _path([[(0.0, 0.0), (20.0, 0.0)]], [1.0])
-    moved = _path([[(0.0, 6.0), (20.0, 6.0)]], [1.0])
-    memo = AcrossMemo()
-    pose = (10.0, 1.0, 0.0)
-    args = (pose, 4.5, 1.8, straight, 0.0, 20.0, 1.0)
-    assert memo.across(("a", "b"), *args) is real(*args) is True
-    assert len(computed) == 1
-    memo.next_step()
-    assert memo.across(("a", "b"), *args) is True
-    assert len(computed) == 1  # the step before's answer
-    moved_args = (pose, 4.5, 1.8, moved, 0.0, 20.0, 1.0)
-    assert memo.across(("a", "b"), *moved_args) is real(*moved_args) is False
-    assert len(computed) == 2
-    memo.next_step()
-    memo.next_step()  # two steps unasked: forgotten, measured again
-    assert memo.across(("a", "b"), *args) is True
-    assert len(computed) == 3
