@@ -43,7 +43,10 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 
 - one that must give way to it (its link minor, the ego's major, not yet in the junction) and can
   still stop before the conflict at a comfortable ``COMFORT_DECEL_MPS2`` will stop: it is not a
-  partner;
+  partner. So is one already inside on such a link that can still stop at its link's internal
+  junction (a turn that waits inside, as SUMO's left turners do for the oncoming stream), where
+  it stands clear of the ego's way: SUMO holds it there while the ego comes (one that stops
+  there across the ego's way, or is past that point, stays a partner);
 - one that has right of way over it (its link major and the ego's minor, or inside the junction
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
@@ -98,18 +101,19 @@ from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, t
 from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
                                       Rule, SelectPartners, WithinReach, paper_rules)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
-                                      standing_in_the_way, zone_cleared)
+                                      standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
                                      signal_separates)
 from gt_plugin.game import GameParams
 
-__all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "WorldYields",
-           "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory", "KeepClear",
-           "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
+__all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "waits_in_the_way",
+           "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
+           "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
            "WORLD_YIELDS", "STANDING"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
+WAIT_SLACK_M = 0.1  # SUMO stops a vehicle POSITION_EPS (0.1 m) short of a lane's end
 
 WORLD_YIELDS = "world yields"  # a candidate's status: a driver of the world that will give way
 STANDING = "standing"  # ... a deadlock member that stands and yields by the shared rule
@@ -144,12 +148,38 @@ class SafeOptions(PolicyOptions):
 
 
 def world_yields(view: EgoView, e: Encounter) -> bool:
-    """A driver of the world that must give way to the ego (its link minor, the ego's major, not
-    yet in the junction) and can still stop comfortably before the conflict: it will."""
-    if not e.other_keeps_rules or e.other_inside or not e.ego_major or e.other_major:
+    """A driver of the world that must give way to the ego (its link minor, the ego's major) and
+    can still stop comfortably where the world holds it: it will.
+
+    Not yet in the junction, it stops before the conflict. Inside, it stops only at its link's
+    internal junction (``other_wait_m``: a turn that waits inside, as SUMO's left turners do), and
+    only for a conflict beyond it; one past that point drives on, whatever its link."""
+    if not e.other_keeps_rules or not e.ego_major or e.other_major:
         return False
-    front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
-    return front > stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2) + 1.0
+    stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
+    if not e.other_inside:
+        front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
+        return front > stop + 1.0
+    wait = e.other_wait_m - e.other_length_m / 2  # its front to the internal junction (NaN: none)
+    return wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e) \
+        and wait >= -WAIT_SLACK_M
+
+
+def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
+    """A driver of the world inside the junction that stands across the ego's way (measured where
+    the stage knows poses), or would stand in the ego's band were it to stop at its link's
+    internal junction ahead (``other_wait_m``; the lanes' own band where measured): the ego
+    cannot pass it there."""
+    if not (e.other_keeps_rules and e.other_inside):
+        return False
+    if e.other_across_path and e.other_speed_mps < REST_SPEED_MPS:
+        return True
+    wait = e.other_wait_m - e.other_length_m / 2  # its front to the internal junction (NaN: none)
+    if not wait >= -WAIT_SLACK_M:
+        return False
+    reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                            e.crossing_angle_rad, e.other_band_m)
+    return e.other_distance_m - wait <= reach + WAIT_SLACK_M
 
 
 @dataclass(frozen=True)
@@ -375,7 +405,18 @@ class GiveWay:
         cap = math.inf
         a_max = min(view.max_accel_mps2, 10.0 * view.scale)
         for e in view.encounters:
-            if not (e.known and e.other_keeps_rules) or e.ego_inside or cleared(view, e):
+            if not (e.known and e.other_keeps_rules) or cleared(view, e):
+                continue
+            entry = e.ego_entry_m - view.length_m / 2 if e.ego_entry_m is not None else -1.0
+            if entry > 0 and waits_in_the_way(view, e):
+                # SUMO's drivers wait inside only for their foes, the ego perhaps: it cannot pass
+                # one there, and on its foe lane would keep it waiting; at its stop line it
+                # drops its request
+                stop = _stop_within(view, entry)
+                if stop is not None:
+                    cap = min(cap, stop)
+                continue
+            if e.ego_inside:
                 continue
             if not ((e.other_major and not e.ego_major) or (e.other_inside and not e.ego_inside)):
                 continue

@@ -18,7 +18,8 @@ other if either
 The filter keeps the game's command when it is safe against every other vehicle; otherwise it
 takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
 closest to the game's; if none is safe, full braking while that still stops the ego's footprint
-short of the other's path, or while it stands where it is across nobody's path, or while, not yet
+short of the other's path, or while it stands where it is across nobody's path (or across only
+the paths of others that stand too, while one moves), or while, not yet
 in its zones, it is the second to arrive at each it cannot stop before; else the command that
 leaves the zones soonest (it is committed: going through is safer than stopping across the path).
 Decisions it changes carry ``note = "filter"``.
@@ -49,7 +50,7 @@ from typing import Iterable, Sequence
 from gt_plugin.control.kinematics import stopping_distance_m, time_to_cover_s
 from gt_plugin.control.views import EgoView, Encounter, Uncertainty
 
-__all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared",
+__all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared", "zone_reach_m",
            "footprint_half_m", "standing_in_the_way", "in_the_others_way", "MIN_SIN"]
 
 
@@ -88,7 +89,7 @@ def footprint_half_m(length_m: float, width_m: float, other_width_m: float,
     return length_m / 2 + (other_width_m / 2 + width_m / 2 * abs(math.cos(angle_rad))) / sin
 
 
-def _reach(length_m: float, width_m: float, other_width_m: float, angle_rad: float,
+def zone_reach_m(length_m: float, width_m: float, other_width_m: float, angle_rad: float,
            band: tuple[float, float] | None) -> tuple[float, float]:
     """(before, after) the conflict point: how far a centre can be while its footprint can still
     overlap the other's band: the straight-line figure, or the lanes' own where measured (the
@@ -102,8 +103,8 @@ def _reach(length_m: float, width_m: float, other_width_m: float, angle_rad: flo
 def zone_cleared(view: EgoView, e: Encounter) -> bool:
     """Whether either footprint has left the other's band (at the crossing's own angle)."""
     a = e.crossing_angle_rad
-    _, me_out = _reach(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
-    _, o_out = _reach(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
+    _, me_out = zone_reach_m(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
+    _, o_out = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
     return e.ego_distance_m < -me_out or e.other_distance_m < -o_out
 
 
@@ -115,8 +116,8 @@ def standing_in_the_way(view: EgoView, e: Encounter) -> bool:
     if e.other_across_path is not None:
         return e.other_across_path
     d_o = e.other_distance_m - view.uncertainty.other_position_m
-    reach, _ = _reach(e.other_length_m, e.other_width_m, view.width_m, e.crossing_angle_rad,
-                      e.other_band_m)
+    reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                            e.crossing_angle_rad, e.other_band_m)
     return d_o <= reach
 
 
@@ -142,8 +143,8 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
     a = e.crossing_angle_rad
     grow_me = options.clearance_m + unc.own_position_m
     grow_o = options.clearance_m + unc.other_position_m
-    me_in, me_out = _reach(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
-    o_in, o_out = _reach(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
+    me_in, me_out = zone_reach_m(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
+    o_in, o_out = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
     entry, leave = e.ego_distance_m - me_in - grow_me, e.ego_distance_m + me_out + grow_me
     if e.other_keeps_rules and not e.ego_inside and e.ego_entry_m is not None:
         # toward a driver of the world: wait at the stop line, not inside the junction, where
@@ -246,8 +247,15 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     blocked = any((e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)
                   and standing_in_the_way(view, e) for e in encounters if e.known)
     # standing where, measured, it is across nobody's path: staying is no danger, driving on
-    # toward the crossing is (the others see it stand and keep out of its way)
-    clear_of_all = all(e.ego_across_path is False for e in encounters if e.known)
+    # toward the crossing is (the others see it stand and keep out of its way). Across the path
+    # only of others that stand too is the same: each of those, should it start, finds the ego
+    # standing in its way and waits (``blocked`` above); the one that moves is what to keep out
+    # of (two cars inside each other's zones, the one across the other's path going first: the
+    # other must not go too)
+    moving = [e for e in encounters if e.known and e.other_id not in static
+              and e.other_speed_mps + unc.other_speed_mps >= 0.1]
+    clear_of_all = (all(e.ego_across_path is False for e in encounters if e.known)
+                    or bool(moving) and all(e.ego_across_path is False for e in moving))
     if blocked or clear_of_all or all(to_entry + options.clearance_m + unc.own_position_m - stop
                                       > 0 for to_entry, _, _, _ in zones):
         return lo, True

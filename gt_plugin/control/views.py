@@ -62,6 +62,10 @@ class Encounter(NamedTuple):
     ego_entry_m
         The ego's centre to the start of the junction where they meet [m] (its stop line there;
         None where the stage has no network).
+    other_wait_m
+        The other's centre to the place inside the junction where the world holds it while its
+        link must give way (SUMO's internal junction on a turn that waits inside) [m]; NaN where
+        its way through has none, or the stage does not know.
     """
 
     other_id: str
@@ -87,6 +91,7 @@ class Encounter(NamedTuple):
     other_across_path: bool | None = None
     ego_across_path: bool | None = None
     ego_entry_m: float | None = None
+    other_wait_m: float = math.nan
 
 
 class MutualEncounter(NamedTuple):

@@ -57,6 +57,10 @@ class Link:
         SUMO's link has priority (a major link).
     signalised
         A traffic light controls it.
+    wait_m
+        Where on the chain an internal junction holds a vehicle of a minor link until its foes
+        are by: the first internal lane's end [m from the chain's start], where SUMO splits a
+        connection's internal lane in two (``via``); NaN for a chain of one lane (no wait inside).
     """
 
     key: int
@@ -67,6 +71,7 @@ class Link:
     length_m: float
     major: bool
     signalised: bool
+    wait_m: float = math.nan
 
 
 class Passage(NamedTuple):
@@ -106,8 +111,9 @@ class LinkTable:
         if ln is None:
             major, signalised = self._src.link_info(from_lane, to_lane)
             length = sum(self._src.lane_length(c) for c in chain)
+            wait = self._src.lane_length(chain[0]) if len(chain) > 1 else math.nan
             ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
-                      major, signalised)
+                      major, signalised, wait)
             self._links[k] = ln
         return ln
 

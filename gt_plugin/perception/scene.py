@@ -58,6 +58,9 @@ class Meeting(NamedTuple):
         through this conflict (None: not measured).
     ego_entry_m
         The ego's centre to the start of the junction where they meet (None: no network).
+    other_wait_m
+        The other's centre to the internal junction on its link where SUMO holds a vehicle of a
+        minor link until its foes are by (:attr:`Link.wait_m`) [m]; NaN where its link has none.
     """
 
     other_id: str
@@ -75,6 +78,7 @@ class Meeting(NamedTuple):
     other_across_path: bool | None = None
     ego_across_path: bool | None = None
     ego_entry_m: float | None = None
+    other_wait_m: float = math.nan
 
 
 class Look(NamedTuple):
@@ -291,7 +295,8 @@ class LinkScene:
                             my_state, o_state,
                             mine.s_start_m <= s_me or ego.lane_id.startswith(":"),
                             occ.to_start_m <= 0 or other.lane_id.startswith(":"),
-                            other_across, ego_across, mine.s_start_m - s_me)
+                            other_across, ego_across, mine.s_start_m - s_me,
+                            occ.to_start_m + olink.wait_m)
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -60,3 +60,36 @@ def test_a_committed_car_that_arrives_first_drives_on():
     (va, ea), (vb, eb) = _pair(14.0, 12.0, 40.0, 12.0, math.pi / 2)
     assert _committed_outside(va, ea) and not _committed_outside(vb, eb)
     assert _command(va, ea, 0.0) > -B_MAX
+
+
+
+def _inside_each_others_zones(a_speed: float, b_across_a: bool | None) -> tuple[EgoView, list]:
+    """b's view: b stands 3.3 m from the point it shares with a, a (moving at ``a_speed``) 3.0 m
+    from it, at a right angle: each inside the other's zone (5 m x 2 m cars reach 3.5 m from
+    the point); a stands across b's path, and b, measured where it stands, is (or is not) across
+    a's. A third car c stands 3.2 m from another point of b's path, b across its path, c not
+    across b's."""
+    a = Encounter("a", 3.3, 3.0, a_speed, math.pi / 2, 5.0, 2.0, known=True, other_is_game=True,
+                  other_policy="safe", other_across_path=True if a_speed == 0 else None,
+                  ego_across_path=b_across_a)
+    c = Encounter("c", 3.0, 3.2, 0.0, math.pi / 2, 5.0, 2.0, known=True, other_is_game=True,
+                  other_policy="safe", other_across_path=False, ego_across_path=True)
+    return EgoView("b", 0.0, 5.0, 2.0, 1.0, A_MAX, B_MAX, (a, c)), [a, c]
+
+
+def _all(view: EgoView, es: list, accel: float) -> float:
+    return filter_command(view, accel, ACTIONS, DT, es, A_MAX, B_MAX, SafetyOptions())[0]
+
+
+def test_inside_each_others_zones_the_one_clear_of_the_others_path_stays_while_it_goes():
+    # a starts (it stands across b's path, b not across a's): b, clear of the moving car's path,
+    # stays, though it stands across c's (c stands too, and would find b in its way); going as
+    # well would meet a in the zone (two game cars did so on cologne3_unsig at 30%)
+    view, es = _inside_each_others_zones(0.3, b_across_a=False)
+    assert _all(view, es, A_MAX) == -B_MAX
+    # while a stands in b's way, b cannot go through it either
+    view, es = _inside_each_others_zones(0.0, b_across_a=False)
+    assert _all(view, es, A_MAX) == -B_MAX
+    # but standing across the moving car's path, b leaves soonest: a cannot pass it
+    view, es = _inside_each_others_zones(0.3, b_across_a=True)
+    assert _all(view, es, A_MAX) > -B_MAX

@@ -161,7 +161,8 @@ def _reasons_to_brake(view: EgoView, encounters: list[Encounter], b: float,
     """The module docstring's reasons to brake fully when no command is safe: braking still
     stops the ego's footprint short of the other's path (from its fastest speed, its brake delay
     counted), a vehicle standing (in ``static`` or below 0.1 m/s at its fastest) is in its way,
-    it stands across nobody's path, or it comes second."""
+    it stands across nobody's path, or across none of the moving ones' (some moving), or it
+    comes second."""
     unc = view.uncertainty
     zones = [zone_clear_times(view, e, 10.0, OPT, unc, e.other_id in static) for e in encounters
              if e.known and not zone_cleared(view, e)]
@@ -170,10 +171,13 @@ def _reasons_to_brake(view: EgoView, encounters: list[Encounter], b: float,
     stop = v * view.brake_delay_s + v * v / (2 * b)
     standing = [e for e in encounters if e.known and (
         e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)]
+    moving = [e for e in encounters if e.known and e not in standing]
     return {"short": all(to_entry + OPT.clearance_m + unc.own_position_m > stop
                          for to_entry, *_ in zones),
             "blocked": any(standing_in_the_way(view, e) for e in standing),
             "clear": all(e.ego_across_path is False for e in encounters if e.known),
+            "clear of the moving": bool(moving) and all(e.ego_across_path is False
+                                                        for e in moving),
             "second": _comes_second(v, zones, stop)}
 
 
@@ -199,7 +203,7 @@ def test_with_nothing_safe_it_brakes_exactly_where_the_rule_says():
     docstring's rule does, else takes another command; both outcomes, and each of the rule's
     reasons to brake, occur among the cases (else this could not tell a wrong rule)."""
     rng = random.Random(16)
-    seen = {"brakes": 0, "goes on": 0, "short only": 0, "blocked only": 0}
+    seen = {"brakes": 0, "goes on": 0, "short only": 0, "blocked only": 0, "moving only": 0}
     cases = 0
     while cases < 400:
         view, encounters, static = _random_unsafe(rng)
@@ -217,6 +221,7 @@ def test_with_nothing_safe_it_brakes_exactly_where_the_rule_says():
         seen["brakes" if brakes else "goes on"] += 1
         seen["short only"] += [k for k, v in why.items() if v] == ["short"]
         seen["blocked only"] += [k for k, v in why.items() if v] == ["blocked"]
+        seen["moving only"] += [k for k, v in why.items() if v] == ["clear of the moving"]
     assert all(n > 0 for n in seen.values()), seen
 
 

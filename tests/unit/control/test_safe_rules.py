@@ -88,6 +88,66 @@ def test_a_world_driver_that_must_give_way_and_can_stop_comfortably_will():
     assert [c.status for c in draft.candidates] == [WORLD_YIELDS, PARTNER]
 
 
+def test_a_world_driver_inside_gives_way_only_at_its_internal_junction_and_clear_of_the_ego():
+    view = _view(5.0)
+    reach = L / 2 + W / 2  # at a right angle: half its length plus half the ego's width
+
+    def inside(front_to_wait: float, d_other: float, v: float = 0.0, **kw) -> Encounter:
+        # other_wait_m is its centre's distance to the wait point: the front's plus L / 2
+        return _minor_driver(d_other, v, other_inside=True, other_wait_m=front_to_wait + L / 2,
+                             **kw)
+
+    # standing at its wait point, 0.05 m short of it: its centre stays 0.05 + d short of the
+    # conflict, whose band it must keep clear of by the 0.1 m slack
+    assert world_yields(view, inside(0.05, 0.05 + reach + 0.11))
+    assert not world_yields(view, inside(0.05, 0.05 + reach + 0.09))  # it would wait in the way
+    # moving, it must still stop comfortably before the wait point (0.1 m allowed)
+    v = 6.0
+    stop = v * v / (2 * COMFORT_DECEL_MPS2)  # 4 m
+    assert world_yields(view, inside(stop - 0.09, 30.0, v))
+    assert not world_yields(view, inside(stop - 0.11, 30.0, v))
+    for kw in ({"other_keeps_rules": False}, {"ego_major": False}, {"other_major": True},
+               {"other_across_path": True}):
+        assert not world_yields(view, inside(1.0, 30.0, **kw)), kw
+    assert not world_yields(view, inside(-0.11, 30.0))  # past its wait point: it drives on
+    assert not world_yields(view, _minor_driver(30.0, 0.0, other_inside=True))  # no wait point
+    # the lanes' own band, where longer than the straight-line figure, is the one to keep clear of
+    banded = dict(other_band_m=(6.0, 6.0))
+    assert not world_yields(view, inside(0.05, 0.05 + reach + 0.11, **banded))
+    assert world_yields(view, inside(0.05, 0.05 + 6.0 + L / 2 + 0.11, **banded))
+
+
+def test_the_ego_holds_at_its_stop_line_for_a_driver_that_waits_inside_across_its_way():
+    v, d_me, entry = 5.0, 20.0, 12.0  # its centre 12 m from the junction's start: its front 10 m
+    at_line = -v * v / (2 * (entry - L / 2 - 0.5))  # half a metre short of the stop line
+    at_conflict = -v * v / (2 * (d_me - (L + W) / 2 - L / 2 - 0.5))  # GiveWay's usual stop
+    reach = L / 2 + W / 2
+
+    def inside(d_other: float, v_other: float, **kw) -> Encounter:
+        base = dict(other_major=False, ego_major=True, other_is_game=False,
+                    other_keeps_rules=True, other_inside=True, ego_entry_m=entry)
+        base.update(kw)
+        return _enc("m", d_me, d_other, v_other, **base)
+
+    d = _draft(2.0)
+    GiveWay().apply(_view(v, inside(2.0, 0.0, other_across_path=True)), d)
+    assert d.accel_mps2 == pytest.approx(at_line) and d.note == "give way"
+    # moving on to its internal junction, where it would stand in the ego's band: the same
+    assert reach >= 2.0  # standing there, its centre 2 m from the point: in the band
+    d = _draft(2.0)
+    GiveWay().apply(_view(v, inside(5.0, 6.0, other_wait_m=3.0 + L / 2)), d)  # front 3 m short
+    assert d.accel_mps2 == pytest.approx(at_line) and d.note == "give way"
+    # standing clear of the ego's way (measured): only the usual stop short of the conflict
+    d = _draft(2.0)
+    GiveWay().apply(_view(v, inside(2.0, 0.0, other_across_path=False)), d)
+    assert d.accel_mps2 == pytest.approx(at_conflict)
+    # none of it once the ego is past its stop line, or for a driver that ignores the rules
+    for kw in ({"ego_entry_m": L / 2 - 0.1, "ego_inside": True}, {"other_keeps_rules": False}):
+        d = _draft(2.0)
+        GiveWay().apply(_view(v, inside(2.0, 0.0, **{"other_across_path": True, **kw})), d)
+        assert d.note == "", kw
+
+
 def test_follow_diverging_stops_a_metre_short_of_the_vehicle_ahead():
     v, gap = 10.0, 26.0
     draft = _draft(3.0)
