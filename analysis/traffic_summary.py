@@ -98,18 +98,49 @@ def _opt(x: int | None) -> str:
     return "-" if x is None else str(x)
 
 
+def _mean(xs: list[float]) -> float:
+    xs = [x for x in xs if not math.isnan(x)]
+    return sum(xs) / len(xs) if xs else math.nan
+
+
+def _max(xs: list[float]) -> float:
+    return max((x for x in xs if not math.isnan(x)), default=math.nan)
+
+
+def _mean_opt(xs: list[int | None]) -> str:
+    if any(x is None for x in xs):
+        return "-"
+    m = sum(xs) / len(xs)  # type: ignore[arg-type]
+    return f"{m:g}" if m == int(m) else f"{m:.1f}"
+
+
 def table(runs: list[Run]) -> list[str]:
-    out = ["| network | policy | share | seed | game collisions (all; SUMO alone) | arrivals vs "
-           "SUMO | mean trip vs SUMO | stalled at the end (SUMO alone) | standing last 60 s "
-           "(SUMO alone) | longest game standstill [s] | decision us / vehicle-step | wall vs "
-           "SUMO |",
+    """One row per network, policy and share; a run of several seeds shows their means (the
+    worst seed's ratio beside it in brackets) and their collisions summed."""
+    out = ["| network | policy | share | seeds | game collisions (all; SUMO alone) | arrivals vs "
+           "SUMO (worst seed) | mean trip vs SUMO (worst seed) | stalled at the end (SUMO alone) "
+           "| standing last 60 s (SUMO alone) | longest game standstill [s] | decision us / "
+           "vehicle-step | wall vs SUMO |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    groups: dict[tuple[str, str, str], list[Run]] = {}
     for r in runs:
-        out.append(f"| {r.network} | {r.policy} | {r.share} | {r.seed} | {r.game_collisions} "
-                   f"({r.collisions}; {r.sumo_collisions}) | {_show(r.arrivals)} | "
-                   f"{_show(r.trip)} | {_opt(r.stalled)} ({_opt(r.sumo_stalled)}) | "
-                   f"{r.standing} ({r.sumo_standing}) | {_show(r.standstill_s, 0)} | "
-                   f"{_show(r.decision_us, 1)} | {_show(r.wall)} |")
+        groups.setdefault((r.network, r.policy, r.share), []).append(r)
+    for (net, pol, share), g in groups.items():
+        seeds = g[0].seed if len(g) == 1 else f"{g[0].seed}-{g[-1].seed}"
+        arr = _show(_mean([r.arrivals for r in g]))
+        trip = _show(_mean([r.trip for r in g]))
+        if len(g) > 1:
+            arr += f" ({_show(min(r.arrivals for r in g))})"
+            trip += f" ({_show(max(r.trip for r in g))})"
+        out.append(f"| {net} | {pol} | {share} | {seeds} | {sum(r.game_collisions for r in g)} "
+                   f"({sum(r.collisions for r in g)}; {sum(r.sumo_collisions for r in g)}) | "
+                   f"{arr} | {trip} | {_mean_opt([r.stalled for r in g])} "
+                   f"({_mean_opt([r.sumo_stalled for r in g])}) | "
+                   f"{_mean_opt([r.standing for r in g])} "
+                   f"({_mean_opt([r.sumo_standing for r in g])}) | "
+                   f"{_show(_max([r.standstill_s for r in g]), 0)} | "
+                   f"{_show(_mean([r.decision_us for r in g]), 1)} | "
+                   f"{_show(_mean([r.wall for r in g]))} |")
     return out
 
 

@@ -11,18 +11,25 @@ every vehicle the game settles (the other game vehicles, and drivers of the worl
 rules, such as the paper's scripted obstacles), SUMO's junction model is told to look away:
 each game vehicle gets a copy of its vType (``<type>@gt``, its speed factor kept), and every game
 vehicle's ``junctionModel.ignoreTypes`` names the game copies and the rule-ignoring types seen.
+
+Inside a junction a member changes no lanes (lane-change mode ``INSIDE_LANE_CHANGE_MODE`` from
+the step it is on an internal lane until it leaves it; its own mode again after): SUMO's
+lane-change model moves a car sideways by a lane width in one step on an internal edge of
+several lanes, checking gaps on the target lane only, not on the other internal edges that
+overlap it, and no view can foresee the jump (two game-vehicle collisions on cologne3 at 100%).
 """
 
 from __future__ import annotations
 
 from gt_plugin.sumo.world import SumoWorld
 
-__all__ = ["JUNCTION_MODE", "GAME_TYPE_SUFFIX", "JunctionModelShare"]
+__all__ = ["JUNCTION_MODE", "GAME_TYPE_SUFFIX", "INSIDE_LANE_CHANGE_MODE", "JunctionModelShare"]
 
 # 0b0011111: safe speed, max accel, max decel, right of way, brake for red; bit 5 off: respect
 # foes already inside the junction (SUMO's default mode)
 JUNCTION_MODE = 31
 GAME_TYPE_SUFFIX = "@gt"
+INSIDE_LANE_CHANGE_MODE = 0  # no lane change of its own (strategic, cooperative, speed, right)
 
 
 class JunctionModelShare:
@@ -33,6 +40,7 @@ class JunctionModelShare:
         self._members: set[str] = set()
         self._ignore: set[str] = set()
         self._dirty = False
+        self._held: dict[str, int] = {}  # members inside a junction -> their own lane-change mode
 
     def join(self, vehicle_id: str) -> None:
         """A game vehicle joins: its own game type, the junction model's speed mode."""
@@ -59,6 +67,20 @@ class JunctionModelShare:
 
     def left(self, vehicle_id: str) -> None:
         self._members.discard(vehicle_id)
+        self._held.pop(vehicle_id, None)
+
+    def on_lane(self, vehicle_id: str, lane_id: str) -> None:
+        """A member on ``lane_id`` this step: no lane changes while it is inside a junction."""
+        inside = lane_id.startswith(":")
+        held = vehicle_id in self._held
+        if inside == held or vehicle_id not in self._members:
+            return
+        w = self._world
+        if inside:
+            self._held[vehicle_id] = w.lane_change_mode(vehicle_id)
+            w.set_lane_change_mode(vehicle_id, INSIDE_LANE_CHANGE_MODE)
+        else:
+            w.set_lane_change_mode(vehicle_id, self._held.pop(vehicle_id))
 
     def refresh(self) -> None:
         """Tell every member the types to ignore, if they changed."""

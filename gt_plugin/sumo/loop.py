@@ -274,6 +274,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 t0 = clock()
             me = obs[gid]
             h = here[gid]
+            share.on_lane(gid, me.lane_id)
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
             # positional, in EgoKnowledge's order (the hot path): id, s, v, footprint, limits,
             # lane, its bounds (exact), braking (as commanded), desired speed, reach

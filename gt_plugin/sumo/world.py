@@ -371,6 +371,13 @@ class SumoWorld:
         """Command the vehicle's speed from now on, under ``speed_mode`` (see ``SPEED_MODE``)."""
         self._ls.vehicle.setSpeedMode(vehicle_id, speed_mode)
 
+    def lane_change_mode(self, vehicle_id: str) -> int:
+        """The vehicle's lane-change mode (SUMO's bit set; 1621 by default)."""
+        return self._ls.vehicle.getLaneChangeMode(vehicle_id)
+
+    def set_lane_change_mode(self, vehicle_id: str, mode: int) -> None:
+        self._ls.vehicle.setLaneChangeMode(vehicle_id, mode)
+
     def allowed_speed(self, vehicle_id: str) -> float:
         """The vehicle's lane's speed limit times its speed factor [m/s] (SUMO's desired speed)."""
         return self._ls.vehicle.getAllowedSpeed(vehicle_id)

@@ -63,8 +63,8 @@ def run_differences(folder: str, name: str, cfg: Path, policy: str, share: str,
 
 def traffic_differences(folder: str, name: str, cfg: Path, policy: str,
                         shares: tuple[str, ...], duration_s: float,
-                        workers: int = 1) -> list[str]:
+                        workers: int = 1, seeds: int = 1) -> list[str]:
     """``gt_plugin.traffic`` on a network against its stored rows."""
     want = read_csv(DATA / folder / "traffic" / f"{name}_{policy}.csv")
-    got = traffic_rows(cfg, policy, shares, duration_s, workers)
-    return differences(got, want, ("model", "share"))
+    got = traffic_rows(cfg, policy, shares, duration_s, workers, seeds)
+    return differences(got, want, ("model", "share", "seed"))

@@ -9,7 +9,8 @@ machine and every run):
   Table I (``paper_simulation``, ideal and sumo stages) and Table II (``paper_hardware``, ideal,
   sumo and hil), for both policies; the commands are written into ``PROVENANCE.md``;
 - ``traffic/<network>_<policy>.csv``: ``python -m gt_plugin.traffic NET --share 0.1,0.3,1
-  --policy P`` on the traffic survey's 13 networks (seed 0, 300 s), wall columns emptied;
+  --policy P --seeds 3`` on the traffic survey's 13 networks (seeds 0-2, 300 s), wall columns
+  emptied;
 - ``run/<network>_<policy>_<share>.csv.gz``: the rows of ``python -m gt_plugin.run NET --params
   full-scale --scale 1 --policy P --share S --seed 0 --end BEGIN+300 --output F`` on the same
   networks, decision-time columns emptied, the config column reduced to the file name (the first
@@ -43,6 +44,7 @@ SURVEY = ("arterial4x4", "arterial4x4_unsig", "cologne1", "cologne1_unsig", "col
           "ingolstadt21", "ingolstadt21_unsig", "random")
 SHARES = ("0.1", "0.3", "1")
 DURATION_S = 300.0
+SURVEY_SEEDS = 3  # the traffic rows' seeds (the run rows are seed 0's)
 SHORT = ("cologne1", "cologne1_unsig", "cologne3", "random")
 SHORT_SHARES = ("0.3", "1")
 SHORT_DURATION_S = 120.0
@@ -121,13 +123,13 @@ def regenerate_tables(workers: int, policies: tuple[str, ...] = POLICIES) -> lis
 
 
 def traffic_rows(cfg: Path, policy: str, shares: tuple[str, ...], duration_s: float,
-                 workers: int) -> list[dict[str, str]]:
-    """The traffic command's rows, through its own entry point."""
+                 workers: int, seeds: int = 1) -> list[dict[str, str]]:
+    """The traffic command's rows, through its own entry point (seeds 0..seeds-1)."""
     from gt_plugin.traffic import main as traffic
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "t.csv"
-        args = [str(cfg), "--share", ",".join(shares), "--policy", policy, "--seeds", "1",
+        args = [str(cfg), "--share", ",".join(shares), "--policy", policy, "--seeds", str(seeds),
                 "--duration", f"{duration_s:g}", "--workers", str(workers), "--output", str(out)]
         code = traffic(args)
         if code != 0:
@@ -173,11 +175,12 @@ def _run_task(task: tuple[str, str, str, str, float, str]) -> str:
 
 
 def regenerate_traffic(names: tuple[str, ...], shares: tuple[str, ...], duration_s: float,
-                       folder: str, workers: int, policies: tuple[str, ...] = POLICIES) -> None:
+                       folder: str, workers: int, policies: tuple[str, ...] = POLICIES,
+                       seeds: int = 1) -> None:
     cfgs = network_configs()
     for name in names:
         for policy in policies:
-            rows = traffic_rows(cfgs[name], policy, shares, duration_s, workers)
+            rows = traffic_rows(cfgs[name], policy, shares, duration_s, workers, seeds)
             write_csv(DATA / folder / "traffic" / f"{name}_{policy}.csv", rows, list(rows[0]))
             print(f"{folder}/traffic/{name}_{policy}.csv: {len(rows)} rows", flush=True)
     tasks = [(name, str(cfgs[name]), policy, share, duration_s, folder)
@@ -219,9 +222,10 @@ def main(argv: list[str] | None = None) -> int:
         lines.append(f"  - short: {', '.join(SHORT)}; shares {', '.join(SHORT_SHARES)}; "
                      f"{SHORT_DURATION_S:g} s; {which}")
     if "traffic" in args.what:
-        regenerate_traffic(SURVEY, SHARES, DURATION_S, "survey", args.workers, policies)
+        regenerate_traffic(SURVEY, SHARES, DURATION_S, "survey", args.workers, policies,
+                           SURVEY_SEEDS)
         lines.append(f"  - survey: {', '.join(SURVEY)}; shares {', '.join(SHARES)}; "
-                     f"{DURATION_S:g} s; {which}")
+                     f"{DURATION_S:g} s; traffic rows of seeds 0-{SURVEY_SEEDS - 1}; {which}")
     DATA.mkdir(parents=True, exist_ok=True)
     head = "# Provenance of the stored baseline\n\nEach regeneration, newest last:\n\n"
     old = prov.read_text(encoding="utf-8") if prov.exists() else head

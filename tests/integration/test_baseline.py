@@ -15,7 +15,8 @@ import pytest
 
 from tests.baseline.compare import run_differences, table_differences, traffic_differences
 from tests.baseline.regenerate import (DURATION_S, POLICIES, SHARES, SHORT, SHORT_DURATION_S,
-                                       SHORT_SHARES, SURVEY, TABLES, TRIALS, network_configs)
+                                       SHORT_SHARES, SURVEY, SURVEY_SEEDS, TABLES, TRIALS,
+                                       network_configs)
 
 ROOT = Path(__file__).resolve().parents[2]
 FEW = {"ideal": 2, "sumo": 3, "hil": 2}  # trials per case in the default run
@@ -68,7 +69,7 @@ def test_run_output_on_the_survey_is_the_baselines(nets, name, policy, share):
 def test_traffic_rows_of_the_survey_are_the_baselines(nets, name):
     for policy in POLICIES:
         assert traffic_differences("survey", name, nets[name], policy, SHARES, DURATION_S,
-                                   workers=2) == []
+                                   workers=2, seeds=SURVEY_SEEDS) == []
 
 
 # ---- the documents show the baseline's figures ----------------------------------------------

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from gt_plugin.data import shipped_demo
 from gt_plugin.measure.listener import StepSnapshot
-from gt_plugin.sumo.junction_model import GAME_TYPE_SUFFIX, JUNCTION_MODE
+from gt_plugin.sumo.junction_model import GAME_TYPE_SUFFIX, INSIDE_LANE_CHANGE_MODE, JUNCTION_MODE
 from gt_plugin.sumo.loop import LoopOptions, run_loop
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, sumo_binary_env
 
@@ -20,6 +20,7 @@ class _Looks:
         self._v = libsumo.vehicle
         self.seen: dict[str, set[tuple[str, int, str]]] = {}
         self.others: dict[str, str] = {}
+        self.lane_change: dict[str, set[tuple[bool, int]]] = {}  # (inside a junction, mode)
 
     def step(self, snap: StepSnapshot) -> bool:
         v = self._v
@@ -28,6 +29,8 @@ class _Looks:
             self.seen.setdefault(vid, set()).add(
                 (v.getTypeID(vid), v.getSpeedMode(vid),
                  v.getParameter(vid, "junctionModel.ignoreTypes")))
+            self.lane_change.setdefault(vid, set()).add(
+                (v.getLaneID(vid).startswith(":"), v.getLaneChangeMode(vid)))
         games = {d.vehicle_id for d in snap.decisions}
         for vid in v.getIDList():
             if vid not in games:
@@ -71,6 +74,18 @@ def test_paper_game_vehicles_keep_the_papers_speed_mode_and_their_types():
     for vid, states in looks.seen.items():
         assert all(mode == SPEED_MODE and not t.endswith(GAME_TYPE_SUFFIX) and ign == ""
                    for t, mode, ign in states), (vid, states)
+    assert all(mode == SUMO_LANE_CHANGE_MODE for states in looks.lane_change.values()
+               for _, mode in states)
+
+
+SUMO_LANE_CHANGE_MODE = 1621  # SUMO's default lane-change mode (the demo's vTypes keep it)
+
+
+def test_safe_game_vehicles_change_no_lanes_inside_a_junction_and_their_own_way_outside():
+    looks = _run("safe")
+    states = set().union(*looks.lane_change.values())
+    assert {inside for inside, _ in states} == {True, False}, "never inside a junction"
+    assert states == {(True, INSIDE_LANE_CHANGE_MODE), (False, SUMO_LANE_CHANGE_MODE)}
 
 
 def _speed_factors(policy: str) -> dict[str, float]:

@@ -60,3 +60,23 @@ def test_an_unreadable_file_is_one_line_and_exit_2(tmp_path, capsys):
     assert main([str(tmp_path / "missing.csv")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "missing.csv" in err[0]
+
+
+def test_several_seeds_make_one_row_of_means_with_the_worst_seed_beside_them(tmp_path, capsys):
+    rows = []
+    for seed, (base, got, stalled) in enumerate([(100, 90, 2), (100, 100, 0), (50, 40, 1)]):
+        for r in (_sumo(base, 0), _game("0.3", got, 100.0 + 10 * seed, seed % 2, stalled)):
+            rows.append({**r, "seed": str(seed)})
+    path = tmp_path / "s.csv"
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS, restval="")
+        w.writeheader()
+        for r in rows:
+            w.writerow({"network": "netS", "error": "", **r})
+    runs, _ = read_runs([path])
+    assert len(runs) == 3  # the targets still count each seed's run
+    assert main([str(path)]) == 0
+    out = capsys.readouterr().out
+    # arrivals 0.9, 1.0, 0.8: mean 0.90, worst 0.80; trips 1.0, 1.1, 1.2: mean 1.10, worst 1.20;
+    # one collision (seed 1), each with one more of its own; stalled 2, 0, 1: mean 1
+    assert "| netS | safe | 0.3 | 0-2 | 1 (4; 6) | 0.90 (0.80) | 1.10 (1.20) | 1 (0) |" in out
