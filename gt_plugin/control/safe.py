@@ -160,9 +160,13 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     if not e.other_inside:
         front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
         return front > stop + 1.0
-    wait = e.other_wait_m - e.other_length_m / 2  # its front to the internal junction (NaN: none)
-    return wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e) \
-        and wait >= -WAIT_SLACK_M
+    wait = _front_to_wait_m(e)
+    return wait >= -WAIT_SLACK_M and wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e)
+
+
+def _front_to_wait_m(e: Encounter) -> float:
+    """The other's front to its link's internal junction [m] (NaN: its link has none)."""
+    return e.other_wait_m - e.other_length_m / 2
 
 
 def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
@@ -174,7 +178,7 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
         return False
     if e.other_across_path and e.other_speed_mps < REST_SPEED_MPS:
         return True
-    wait = e.other_wait_m - e.other_length_m / 2  # its front to the internal junction (NaN: none)
+    wait = _front_to_wait_m(e)
     if not wait >= -WAIT_SLACK_M:
         return False
     reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
