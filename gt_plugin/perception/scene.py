@@ -24,7 +24,7 @@ from typing import Callable, Mapping, NamedTuple, Protocol
 from gt_plugin.control import MutualEncounter
 from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
 from gt_plugin.geometry.footprint import ROUNDING_M
-from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, junction_of
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
 __all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene",
@@ -52,7 +52,8 @@ class Meeting(NamedTuple):
     ego_signal, other_signal
         Each link's signal state ('' where no light controls it).
     ego_inside, other_inside
-        Each one has entered the junction.
+        Each one has entered the junction where they meet (its centre past the start, or its
+        front on one of that junction's internal lanes).
     other_across_path, ego_across_path
         For one standing still: whether its footprint is across the other's path on the way
         through this conflict (None: not measured).
@@ -238,6 +239,9 @@ class LinkScene:
         conflict = links.conflict
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap = math.inf, math.inf, math.inf
+        # inside a junction: its centre past the start, or its front on one of that junction's
+        # internal lanes (not another's: two junctions in a row)
+        my_junction = junction_of(ego.lane_id) if ego.lane_id.startswith(":") else None
         for mine in self._passages[gid]:  # the passages ahead within reach, not yet left
             if mine.s_start_m - s_me > reach:
                 break
@@ -293,8 +297,9 @@ class LinkScene:
                             my_state == "G" if mlink.signalised else mlink.major,
                             o_state == "G" if olink.signalised else olink.major,
                             my_state, o_state,
-                            mine.s_start_m <= s_me or ego.lane_id.startswith(":"),
-                            occ.to_start_m <= 0 or other.lane_id.startswith(":"),
+                            mine.s_start_m <= s_me or my_junction == mlink.junction,
+                            occ.to_start_m <= 0 or _on_internal_lane_of(other.lane_id,
+                                                                        olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m)
                 found[oid] = (m, opas, occ.to_start_m)
@@ -333,6 +338,10 @@ class LinkScene:
                                  stand.width_m, path, by_s, by_s + max(by_d, 0.0) + by_len,
                                  by_w / 2)
         return out[0], out[1]
+
+
+def _on_internal_lane_of(lane_id: str, junction: str) -> bool:
+    return lane_id.startswith(":") and junction_of(lane_id) == junction
 
 
 class PathScene:
