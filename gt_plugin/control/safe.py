@@ -151,15 +151,17 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     """A driver of the world that must give way to the ego (its link minor, the ego's major) and
     can still stop comfortably where the world holds it: it will.
 
-    Not yet in the junction, it stops before the conflict. Inside, it stops only at its link's
-    internal junction (``other_wait_m``: a turn that waits inside, as SUMO's left turners do), and
-    only for a conflict beyond it; one past that point drives on, whatever its link."""
+    Not yet in the junction, it stops before the conflict, unless its link has an internal
+    junction: then the world lets it in and holds it there (``other_wait_m``), which must be
+    clear of the ego's way. Inside, it stops only at that internal junction (a turn that waits
+    inside, as SUMO's left turners do), and only for a conflict beyond it; one past that point
+    drives on, whatever its link."""
     if not e.other_keeps_rules or not e.ego_major or e.other_major:
         return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     if not e.other_inside:
         front = e.other_distance_m - (e.other_length_m + view.width_m) / 2
-        return front > stop + 1.0
+        return front > stop + 1.0 and not _waits_at_in_the_way(view, e)
     wait = _front_to_wait_m(e)
     return wait >= -WAIT_SLACK_M and wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e)
 
@@ -167,6 +169,17 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
 def _front_to_wait_m(e: Encounter) -> float:
     """The other's front to its link's internal junction [m] (NaN: its link has none)."""
     return e.other_wait_m - e.other_length_m / 2
+
+
+def _waits_at_in_the_way(view: EgoView, e: Encounter) -> bool:
+    """Its link's internal junction is ahead of it and holds it inside the ego's band (the
+    lanes' own band where measured)."""
+    wait = _front_to_wait_m(e)
+    if not wait >= -WAIT_SLACK_M:
+        return False
+    reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                            e.crossing_angle_rad, e.other_band_m)
+    return e.other_distance_m - wait <= reach + WAIT_SLACK_M
 
 
 def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
@@ -178,12 +191,7 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
         return False
     if e.other_across_path and e.other_speed_mps < REST_SPEED_MPS:
         return True
-    wait = _front_to_wait_m(e)
-    if not wait >= -WAIT_SLACK_M:
-        return False
-    reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
-                            e.crossing_angle_rad, e.other_band_m)
-    return e.other_distance_m - wait <= reach + WAIT_SLACK_M
+    return _waits_at_in_the_way(view, e)
 
 
 @dataclass(frozen=True)
