@@ -224,6 +224,7 @@ class SumoWorld:
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
         self._lane_cache: dict[str, tuple] = {}
+        self._edge_lanes: dict[str, tuple[str, ...]] = {}  # a network's lanes do not change
         self._keeps: dict[str, bool] = {}
         self._copies: set[str] = set()
 
@@ -433,7 +434,11 @@ class SumoWorld:
         return {link[0]: link[5] for link in self._ls.lane.getLinks(from_lane)}
 
     def edge_lanes(self, edge_id: str) -> Sequence[str]:
-        return [f"{edge_id}_{i}" for i in range(self._ls.edge.getLaneNumber(edge_id))]
+        got = self._edge_lanes.get(edge_id)
+        if got is None:
+            got = self._edge_lanes[edge_id] = tuple(
+                f"{edge_id}_{i}" for i in range(self._ls.edge.getLaneNumber(edge_id)))
+        return got
 
     def _lane(self, lane_id: str) -> tuple:
         c = self._lane_cache.get(lane_id)

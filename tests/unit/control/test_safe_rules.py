@@ -117,6 +117,28 @@ def test_a_world_driver_inside_gives_way_only_at_its_internal_junction_and_clear
     assert world_yields(view, inside(0.05, 0.05 + 6.0 + L / 2 + 0.11, **banded))
 
 
+def test_a_world_driver_whose_link_waits_inside_gives_way_only_where_it_waits_clear_of_the_ego():
+    """Not yet in the junction, on a link with an internal junction: SUMO lets it in and holds it
+    there, so it gives way only if it can stop comfortably and that point is clear of the ego's
+    band (ingolstadt21 30%: a permissive left turner held 5.4 m from the conflict, hit)."""
+    view = _view(5.0)
+    reach = L / 2 + W / 2  # at a right angle
+    v = 6.0
+    d_other = 40.0  # far enough to stop before the conflict comfortably
+
+    def approaching(front_to_wait: float, **kw) -> Encounter:
+        return _minor_driver(d_other, v, other_wait_m=front_to_wait + L / 2, **kw)
+
+    # its front held where its centre stays reach + 0.11 short of the conflict: clear
+    clear = d_other - (reach + 0.11)
+    assert world_yields(view, approaching(clear))
+    assert not world_yields(view, approaching(clear + 0.02))  # held 0.09 short: in the way
+    assert world_yields(view, _minor_driver(d_other, v))  # no wait point: it stops before
+    banded = dict(other_band_m=(6.0, 6.0))  # the lanes' own band, longer than the footprints'
+    assert not world_yields(view, approaching(clear, **banded))
+    assert world_yields(view, approaching(d_other - (6.0 + L / 2 + 0.11), **banded))
+
+
 def test_the_ego_holds_at_its_stop_line_for_a_driver_that_waits_inside_across_its_way():
     v, d_me, entry = 5.0, 20.0, 12.0  # its centre 12 m from the junction's start: its front 10 m
     at_line = -v * v / (2 * (entry - L / 2 - 0.5))  # half a metre short of the stop line
