@@ -43,10 +43,11 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 
 - one that must give way to it (its link minor, the ego's major, not yet in the junction) and can
   still stop before the conflict at a comfortable ``COMFORT_DECEL_MPS2`` will stop: it is not a
-  partner. So is one already inside on such a link that can still stop at its link's internal
-  junction (a turn that waits inside, as SUMO's left turners do for the oncoming stream), where
-  it stands clear of the ego's way: SUMO holds it there while the ego comes (one that stops
-  there across the ego's way, or is past that point, stays a partner);
+  partner, unless its link's internal junction lies in the ego's way (SUMO lets it in and holds
+  it there, not before the conflict). So is one already inside on such a link that can still
+  stop at its link's internal junction (a turn that waits inside, as SUMO's left turners do for
+  the oncoming stream), where it stands clear of the ego's way: SUMO holds it there while the
+  ego comes (one that stops there across the ego's way, or is past that point, stays a partner);
 - one that has right of way over it (its link major and the ego's minor, or inside the junction
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
