@@ -92,3 +92,6 @@ def test_the_other_is_inside_once_its_front_is_on_that_junctions_internal_lane()
     assert not _meeting("W_in", 30.0, "S_in", 2.6).other_inside
     assert _meeting("W_in", 30.0, ":b_1_0", 2.0).other_inside  # front in, centre 2 m out
     assert _meeting("W_in", 30.0, ":b_1_0", -1.0).other_inside
+    # on another junction's internal lane, 2 m before this one's start: not inside this one (the
+    # lane here is only a label; before, any internal lane made it inside)
+    assert not _meeting("W_in", 30.0, ":a_0_0", 2.0).other_inside
