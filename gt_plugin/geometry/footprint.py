@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gt_plugin.geometry.kernels import footprint_within
+
 __all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m",
            "footprint_within_m"]
 
@@ -39,7 +41,6 @@ def pose(distance_m: float, approach_angle_rad: float) -> tuple[float, float, fl
     return distance_m * ex, distance_m * ey, approach_angle_rad + math.pi
 
 
-ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
 
 def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float, float]]:
@@ -113,30 +114,13 @@ def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
 def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,
                        points: list[tuple[float, float]], limit_m: float) -> bool:
     """``footprint_to_polyline_m(pose_xyh, body, points) < limit_m``, decided mostly from the
-    centre's distance to each segment (one vectorised pass): the footprint is no farther from a
-    segment than its centre and no nearer than the centre less half its diagonal; only the
-    segments between the two are measured against the footprint's edges."""
-    x, y, _ = pose_xyh
-    p = np.asarray(points, dtype=float)
-    if len(p) < 2:
+    centre's distance to each segment: the footprint is no farther from a segment than its
+    centre and no nearer than the centre less half its diagonal; only the segments between the
+    two are measured against the footprint's edges (compiled:
+    :func:`gt_plugin.geometry.kernels.footprint_within`)."""
+    if len(points) < 2:
         return footprint_to_polyline_m(pose_xyh, body, points) < limit_m
-    a, b = p[:-1], p[1:]
-    d = b - a
-    span = (d * d).sum(axis=1)
-    rel = np.array([x, y]) - a
-    with np.errstate(invalid="ignore", divide="ignore"):
-        f = np.where(span > 0, (rel * d).sum(axis=1) / np.where(span > 0, span, 1.0), 0.0)
-    f = np.clip(f, 0.0, 1.0)
-    near = a + f[:, None] * d
-    to_centre = np.sqrt(((near - np.array([x, y])) ** 2).sum(axis=1))
-    centre = float(to_centre.min())
-    if centre < limit_m:
-        return True
-    diagonal = math.hypot(body.length_m / 2, body.width_m / 2)
-    if centre - diagonal >= limit_m:
-        return False
-    # a segment whose centre distance less the half diagonal is beyond the limit (with a margin
-    # for rounding) is beyond it from every edge too: only the others can decide
-    near_ones = np.flatnonzero(to_centre - diagonal < limit_m + ROUNDING_M).tolist()
-    return any(footprint_to_polyline_m(pose_xyh, body, [points[k], points[k + 1]]) < limit_m
-               for k in near_ones)
+    p = np.asarray(points, dtype=float)
+    return bool(footprint_within(np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
+                                 pose_xyh[0], pose_xyh[1], pose_xyh[2], body.length_m,
+                                 body.width_m, limit_m))

@@ -1,5 +1,6 @@
 """Compiled (numba) geometry for the SUMO loop's hot path: a point's distance to a stretch of a
-path, the quick bound of :func:`gt_plugin.perception.scene.across_path`.
+path, and whether a standing footprint is across a stretch of a path
+(:func:`gt_plugin.perception.scene.across_path`: the quick bound, then the samples measured).
 
 Pure (numpy and numba). ``Path.pose_at``'s interpolation, with a square root for ``hypot``
 (rounding the bound it feeds allows for).
@@ -12,7 +13,9 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["span_distance", "warm_up_geometry"]
+__all__ = ["span_distance", "across_span", "footprint_within", "warm_up_geometry", "ROUNDING_M"]
+
+ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
 # compiled on first call, cached on disk next to this file (as the game's kernels)
 _compile = njit(cache=True, nogil=True)
@@ -68,3 +71,116 @@ def warm_up_geometry() -> None:
     """Load (or compile, the first time) the kernels, so no timed step pays for it."""
     a = np.array([0.0, 1.0])
     span_distance(a, a, a, 0.0, 1.0, 0.5, 0.5)
+    across_span(a, a, a, 0.0, 1.0, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5, 0.5)
+    footprint_within(a, a, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5)
+
+
+@_compile
+def _seg_seg(px: float, py: float, qx: float, qy: float, ax: float, ay: float, bx: float,
+             by: float) -> float:
+    """:func:`gt_plugin.geometry.footprint._seg_seg`, the same operations in the same order."""
+    d1 = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+    d2 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
+    d3 = (qx - px) * (ay - py) - (qy - py) * (ax - px)
+    d4 = (qx - px) * (by - py) - (qy - py) * (bx - px)
+    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)):
+        return 0.0
+    return min(_pt_seg(px, py, ax, ay, bx, by), _pt_seg(qx, qy, ax, ay, bx, by),
+               _pt_seg(ax, ay, px, py, qx, qy), _pt_seg(bx, by, px, py, qx, qy))
+
+
+@_compile
+def _pt_seg(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """:func:`gt_plugin.geometry.footprint._pt_seg` (``hypot``: libm's, where Python's may
+    differ in the last bit; only a distance within that of the limit could be judged apart)."""
+    dx, dy = bx - ax, by - ay
+    span = dx * dx + dy * dy
+    f = 0.0 if span == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / span))
+    return math.hypot(px - (ax + f * dx), py - (ay + f * dy))
+
+
+@_compile
+def _footprint_to_segment(x: float, y: float, h: float, half_l: float, half_w: float,
+                          ax: float, ay: float, bx: float, by: float) -> float:
+    """:func:`gt_plugin.geometry.footprint.footprint_to_polyline_m` for one segment."""
+    c, s = math.cos(h), math.sin(h)
+    for px, py in ((ax, ay), (bx, by)):
+        u, v = (px - x) * c + (py - y) * s, -(px - x) * s + (py - y) * c
+        if abs(u) <= half_l and abs(v) <= half_w:
+            return 0.0
+    # the corners in _corners' order, each edge to the next
+    cx = np.empty(5)
+    cy = np.empty(5)
+    k = 0
+    for a, b in ((half_l, half_w), (half_l, -half_w), (-half_l, -half_w), (-half_l, half_w)):
+        cx[k] = x + c * a - s * b
+        cy[k] = y + s * a + c * b
+        k += 1
+    cx[4], cy[4] = cx[0], cy[0]
+    best = math.inf
+    for e in range(4):
+        best = min(best, _seg_seg(cx[e], cy[e], cx[e + 1], cy[e + 1], ax, ay, bx, by))
+        if best == 0.0:
+            return 0.0
+    return best
+
+
+
+
+@_compile
+def across_span(xs: np.ndarray, ys: np.ndarray, ss: np.ndarray, s_from_m: float,
+                s_to_m: float, x: float, y: float, heading: float, length_m: float,
+                width_m: float, limit_m: float, step_m: float) -> int:
+    """Whether a footprint at (x, y, heading) is within ``limit_m`` of a path's samples every
+    ``step_m`` or less from ``s_from_m`` to ``s_to_m`` (``Path.pose_at`` points; the path's
+    vertices ``xs, ys`` at arc lengths ``ss``), and how it was decided: 1 / 0 (across / not) by
+    the bound on the centre's distance to the span, 3 / 2 measured against the samples.
+
+    :func:`gt_plugin.perception.scene.across_path`'s whole computation, compiled: the bound, then
+    ``footprint_within_m`` over the samples, the same operations in the same order."""
+    n = max(int((s_to_m - s_from_m) / step_m), 1)
+    s_last = s_from_m + n * (s_to_m - s_from_m) / n
+    centre, stretch = span_distance(xs, ys, ss, s_from_m, max(s_to_m, s_last), x, y)
+    half_chord = 0.5 * stretch * (s_to_m - s_from_m) / n
+    if centre + half_chord + ROUNDING_M < limit_m:
+        return 1
+    half_l, half_w = length_m / 2, width_m / 2
+    diagonal = math.hypot(half_l, half_w)
+    if centre - half_chord - diagonal - ROUNDING_M >= limit_m:
+        return 0
+    px = np.empty(n + 1)
+    py = np.empty(n + 1)
+    for k in range(n + 1):
+        px[k], py[k] = _pose_xy(xs, ys, ss, s_from_m + k * (s_to_m - s_from_m) / n)
+    return 3 if footprint_within(px, py, x, y, heading, length_m, width_m, limit_m) else 2
+
+
+@_compile
+def footprint_within(px: np.ndarray, py: np.ndarray, x: float, y: float, heading: float,
+                     length_m: float, width_m: float, limit_m: float) -> bool:
+    """:func:`gt_plugin.geometry.footprint.footprint_within_m` of the polyline ``px, py`` (two
+    points or more), the same operations in the same order: each segment's distance to the
+    centre first, the footprint's edges measured only where that leaves it open."""
+    n = len(px) - 1
+    half_l, half_w = length_m / 2, width_m / 2
+    to_centre = np.empty(n)
+    nearest = math.inf
+    for k in range(n):
+        ax, ay = px[k], py[k]
+        dx, dy = px[k + 1] - ax, py[k + 1] - ay
+        span = dx * dx + dy * dy
+        f = ((x - ax) * dx + (y - ay) * dy) / span if span > 0 else 0.0
+        f = min(max(f, 0.0), 1.0)
+        ex, ey = (ax + f * dx) - x, (ay + f * dy) - y
+        to_centre[k] = math.sqrt(ex * ex + ey * ey)
+        nearest = min(nearest, to_centre[k])
+    if nearest < limit_m:
+        return True
+    diagonal = math.hypot(half_l, half_w)
+    if nearest - diagonal >= limit_m:
+        return False
+    for k in range(n):
+        if to_centre[k] - diagonal < limit_m + ROUNDING_M and _footprint_to_segment(
+                x, y, heading, half_l, half_w, px[k], py[k], px[k + 1], py[k + 1]) < limit_m:
+            return True
+    return False

@@ -15,7 +15,7 @@ from typing import Protocol, Sequence
 
 import numpy as np
 
-from gt_plugin.geometry.kernels import span_distance
+from gt_plugin.geometry.kernels import across_span, span_distance
 
 __all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "lane_path",
            "find_conflict", "PathError", "centre_s"]
@@ -139,6 +139,18 @@ class Path:
         apart (:func:`gt_plugin.geometry.kernels.span_distance`)."""
         xs, ys, ss = self._arrays
         return span_distance(xs, ys, ss, s_from_m, s_to_m, point[0], point[1])
+
+    def footprint_near_span(self, pose_xyh: tuple[float, float, float], length_m: float,
+                            width_m: float, s_from_m: float, s_to_m: float, limit_m: float,
+                            step_m: float) -> int:
+        """Whether a footprint at ``pose_xyh`` is nearer than ``limit_m`` to the polyline of
+        :meth:`pose_at` samples every ``step_m`` or less from ``s_from_m`` to ``s_to_m``
+        (``s_from_m <= s_to_m``), and how that was decided: 1 / 0 (near / not) from the
+        centre's :meth:`distance_in_span`, 3 / 2 measured against the samples
+        (:func:`gt_plugin.geometry.kernels.across_span`; ``& 1`` is the answer)."""
+        xs, ys, ss = self._arrays
+        return across_span(xs, ys, ss, s_from_m, s_to_m, pose_xyh[0], pose_xyh[1], pose_xyh[2],
+                           length_m, width_m, limit_m, step_m)
 
 
 @dataclass(frozen=True)

@@ -22,8 +22,7 @@ import math
 from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
-from gt_plugin.geometry import Body, ConflictCache, Path, footprint_within_m
-from gt_plugin.geometry.footprint import ROUNDING_M
+from gt_plugin.geometry import ConflictCache, Path
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, junction_of
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
@@ -141,6 +140,7 @@ class WorldReads(Protocol):
 
 
 ACROSS_MARGIN_M = 0.25  # [m] a standing footprint this close to a path's swept width is in it
+SAMPLE_STEP_M = 0.5  # [m] the path's centreline is sampled at most this far apart
 STANDING_MPS = 0.1  # world units: below this a vehicle stands (the policies' REST_SPEED_MPS)
 
 
@@ -150,25 +150,15 @@ def across_path(pose: tuple[float, float, float], length_m: float, width_m: floa
     (``s_from_m <= s_to_m``): its distance to the path's centreline is below the half width the
     path's vehicle sweeps.
 
-    The centreline is sampled every half metre or less. Where the centre's distance to the path's
-    own polyline decides the question whatever the samples (the common case: a footprint far
-    away), it is decided from that distance alone, with the same answer."""
-    limit = swept_half_width_m + ACROSS_MARGIN_M
-    step = 0.5
-    n = max(int((s_to_m - s_from_m) / step), 1)
-    # the last sample may land an ulp past s_to (past a vertex where the poses jump): the bound
-    # covers every sample
-    s_last = s_from_m + n * (s_to_m - s_from_m) / n
-    centre, stretch = path.distance_in_span(pose[:2], s_from_m, max(s_to_m, s_last))
-    # a chord between samples is within half its length of the path, and the footprint within
-    # half its diagonal of its centre; the slack absorbs rounding of the samples' positions
-    half_chord = 0.5 * stretch * (s_to_m - s_from_m) / n
-    if centre + half_chord + ROUNDING_M < limit:
-        return True  # every point of the path is within a half chord of the samples' polyline
-    if centre - half_chord - math.hypot(length_m / 2, width_m / 2) - ROUNDING_M >= limit:
-        return False
-    pts = [path.pose_at(s_from_m + k * (s_to_m - s_from_m) / n)[:2] for k in range(n + 1)]
-    return footprint_within_m(pose, Body(length_m, width_m), pts, limit)
+    The centreline is sampled every half metre or less (``SAMPLE_STEP_M``). Where the centre's
+    distance to the path's own polyline decides the question whatever the samples (the common
+    case: a footprint far away), it is decided from that distance alone, with the same answer:
+    the samples' chords are within half a chord (the path's stretch times the sample step) of
+    the path, and the footprint within half its diagonal of its centre. The rest are measured
+    against the samples. All of it compiled (:meth:`Path.footprint_near_span`)."""
+    return bool(path.footprint_near_span(pose, length_m, width_m, s_from_m, s_to_m,
+                                         swept_half_width_m + ACROSS_MARGIN_M, SAMPLE_STEP_M)
+                & 1)
 
 
 class LinkScene:

@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gt_plugin.geometry import Body, Path, footprint_to_polyline_m
-from gt_plugin.perception.scene import ACROSS_MARGIN_M, across_path
+from gt_plugin.perception.scene import ACROSS_MARGIN_M, SAMPLE_STEP_M, across_path
 
 
 def _by_definition(pose, length_m, width_m, path, s_from, s_to, half_width_m) -> bool:
@@ -89,15 +89,11 @@ def _random_path(rng: random.Random) -> Path:
     return _path(shapes, factors)
 
 
-def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses(monkeypatch):
+def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses():
     """20,000 cases around random lane paths, most of them near the limit (a footprint put at a
-    random point of the path and pushed out by about the limit, where the bounds decide least)."""
-    import gt_plugin.perception.scene as scene
-
+    random point of the path and pushed out by about the limit, where the bounds decide least);
+    the compiled kernel says how it decided (by a bound, or measured)."""
     measured = []
-    real = scene.footprint_within_m
-    monkeypatch.setattr(scene, "footprint_within_m",
-                        lambda *a: measured.append(1) or real(*a))
     rng = random.Random(5)
     for _ in range(20_000):
         path = _random_path(rng)
@@ -115,6 +111,11 @@ def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses(monkeypat
         got = across_path(pose, length, width, path, s_from, s_to, half)
         assert got == _by_definition(pose, length, width, path, s_from, s_to, half), (
             pose, length, width, path, s_from, s_to, half)
+        how = path.footprint_near_span(pose, length, width, s_from, s_to, half + ACROSS_MARGIN_M,
+                                       SAMPLE_STEP_M)
+        assert (how & 1) == got
+        if how >= 2:
+            measured.append(1)
     assert 2_000 < len(measured) < 18_000  # both kinds were drawn: decided by a bound, measured
 
 
