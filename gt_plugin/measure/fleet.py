@@ -173,13 +173,23 @@ class FleetRecorder:
              snap: StepSnapshot) -> None:
         k = snap.scale
         gid = d.vehicle_id
-        body = Body(me.length_m, me.width_m)
         view = d.view
-        for e in view.encounters:
+        encounters = view.encounters
+        if encounters:
+            mp = me.pose
+            my_diag = math.hypot(me.length_m, me.width_m)
+        for e in encounters:
             o = snap.vehicles.get(e.other_id)
-            if o is not None and footprints_overlap(me.pose, body, o.pose,
-                                                    Body(o.length_m, o.width_m)):
-                rec.collision = True
+            apart = math.nan
+            if o is not None:
+                op = o.pose
+                apart = math.hypot(mp[0] - op[0], mp[1] - op[1])
+                # footprints_overlap's own first test (beyond the circumscribed circles), here
+                # before the bodies are made: most pairs end there
+                if not apart > (my_diag + math.hypot(o.length_m, o.width_m)) / 2 and \
+                        footprints_overlap(mp, Body(me.length_m, me.width_m), op,
+                                           Body(o.length_m, o.width_m)):
+                    rec.collision = True
             if not e.known:
                 continue
             gone = cleared(view, e)
@@ -196,8 +206,7 @@ class FleetRecorder:
                     rec.crossed[e.other_id] = d.time_s
             if gone or o is None:
                 continue
-            rec.min_dist_m = min(rec.min_dist_m, math.hypot(me.pose[0] - o.pose[0],
-                                                            me.pose[1] - o.pose[1]) / k)
+            rec.min_dist_m = min(rec.min_dist_m, apart / k)
         if rec.conflict_at is not None and gid not in rec.crossed and me.path is not None:
             off = me.path.offset_of(rec.conflict_at[0])
             if off is None or me.s_m > off + rec.conflict_at[1] + rec.clear_after_m:

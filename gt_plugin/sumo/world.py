@@ -227,9 +227,11 @@ class SumoWorld:
         self._edge_lanes: dict[str, tuple[str, ...]] = {}  # a network's lanes do not change
         self._keeps: dict[str, bool] = {}
         self._copies: set[str] = set()
+        self._poses: dict[str, tuple[float, float, float]] = {}  # this step's, read on demand
 
     # --- time -------------------------------------------------------------------------------
     def step(self) -> None:
+        self._poses.clear()
         self._ls.simulationStep()
 
     def time_s(self) -> float:
@@ -309,14 +311,18 @@ class SumoWorld:
                                   v.getAngle(vehicle_id), length, width)
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float]:
-        """The centre (x, y) [m] and heading [rad, math convention] of the vehicle's footprint."""
-        v = self._ls.vehicle
-        length = self._type(vehicle_id)[0]
-        x, y = v.getPosition(vehicle_id)
-        a = math.radians(v.getAngle(vehicle_id))
-        hx, hy = math.sin(a), math.cos(a)
-        half = length / 2
-        return x - half * hx, y - half * hy, math.atan2(hy, hx)
+        """The centre (x, y) [m] and heading [rad, math convention] of the vehicle's footprint
+        (read once a step: the scene and the listeners ask for the same vehicles)."""
+        got = self._poses.get(vehicle_id)
+        if got is None:
+            v = self._ls.vehicle
+            length = self._type(vehicle_id)[0]
+            x, y = v.getPosition(vehicle_id)
+            a = math.radians(v.getAngle(vehicle_id))
+            hx, hy = math.sin(a), math.cos(a)
+            half = length / 2
+            got = self._poses[vehicle_id] = (x - half * hx, y - half * hy, math.atan2(hy, hx))
+        return got
 
     def acceleration(self, vehicle_id: str) -> float:
         """The vehicle's acceleration in the last step [m/s^2]."""
@@ -367,6 +373,7 @@ class SumoWorld:
         self._ls.vehicle.setType(vehicle_id, type_id)
         self._ls.vehicle.setSpeedFactor(vehicle_id, factor)
         self._vehicle_types.pop(vehicle_id, None)
+        self._poses.pop(vehicle_id, None)  # a new length moves the centre
 
     def take_control(self, vehicle_id: str, speed_mode: int = SPEED_MODE) -> None:
         """Command the vehicle's speed from now on, under ``speed_mode`` (see ``SPEED_MODE``)."""
