@@ -246,7 +246,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             t1 = clock()
             ns["read"] += t1 - t0
             t0 = t1
-        here, index = _index(obs, tracks, passages, widest, scale)
+        here, index = _index(obs, tracks, passages, widest, scale, games)
         if clock:
             t1 = clock()
             ns["index"] += t1 - t0
@@ -337,16 +337,22 @@ def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
 
 
 def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
-           ahead: dict[str, tuple[Passage, ...]], p: GameParams,
-           scale: float) -> tuple[dict[str, _Here], JunctionIndex]:
+           ahead: dict[str, tuple[Passage, ...]], p: GameParams, scale: float,
+           games: Mapping[str, object]) -> tuple[dict[str, _Here], JunctionIndex]:
     """Every vehicle's place on its path, and the junctions it can reach within the horizon of
-    the widest game model ``p``; ``ahead`` gets each vehicle's passages not yet left."""
+    the widest game model ``p``; ``ahead`` gets each vehicle's passages not yet left.
+
+    Only the junctions some game vehicle reaches are indexed: a game vehicle looks at no other
+    (its look walks the same passages within the same reach), and every vehicle's passages there
+    are added in the same order as if all were, so each junction's occupants are the same."""
     # the widest model's reach (``reach_m`` unrolled: v T dt + a_max dt^2 T (T + 1) / 2), plus
     # the collision term's range; a footprint of slack is added per vehicle
     horizon_s = p.horizon_steps * p.dt_s
     fixed = p.interaction_range_m() * scale
     here: dict[str, _Here] = {}
     index = JunctionIndex()
+    reaching: list[tuple[str, tuple[Passage, ...], int, float, float]] = []
+    wanted: set[str] = set()
     for vid, o in obs.items():
         tr = tracks[vid]
         path = tr.path
@@ -370,10 +376,23 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
         if k != first:
             tr.first = k
             ahead[vid] = passes[k:]
+        if k == len(passes) or passes[k].s_start_m - s > reach:
+            continue  # no junction within reach
+        reaching.append((vid, passes, k, s, reach))
+        if vid in games:
+            for n in range(k, len(passes)):
+                pas = passes[n]
+                if pas.s_start_m - s > reach:
+                    break
+                wanted.add(pas.link.junction)
+    if not wanted:
+        return here, index
+    for vid, passes, k, s, reach in reaching:
         for n in range(k, len(passes)):
             pas = passes[n]
             to_start = pas.s_start_m - s
             if to_start > reach:
                 break
-            index.add(vid, pas, to_start)
+            if pas.link.junction in wanted:
+                index.add(vid, pas, to_start)
     return here, index

@@ -1,7 +1,8 @@
 """The loop's junction index skips each vehicle's passages already left, kept from the step
 before: the index and the passages ahead are the ones the whole path gives, whichever way the
-vehicle's place moves (forward as in SUMO, or back, which SUMO never does), on a hand-made path
-(no simulation)."""
+vehicle's place moves (forward as in SUMO, or back, which SUMO never does); and it holds only the
+junctions a game vehicle reaches, each with the occupants the whole index gives it, on hand-made
+paths (no simulation)."""
 
 from __future__ import annotations
 
@@ -44,10 +45,39 @@ def test_the_index_and_the_passages_ahead_are_the_whole_paths_at_every_step():
         lane_pos = s + LENGTH_M / 2  # the centre's place is the front less half the length
         obs = {"v": VehicleObservation("v", "L", lane_pos, speed, 0.0, 0.0, 0.0, 0.0, LENGTH_M,
                                        1.8)}
-        here, index = _index(obs, {"v": track}, ahead, params, 1.0)
+        here, index = _index(obs, {"v": track}, ahead, params, 1.0, {"v": None})
         want_index, want_ahead = _naive(here["v"].s_m, here["v"].reach_m)
         assert abs(here["v"].s_m - s) < 1e-9
         for j in ("J0", "J1", "J2"):
             assert index.at(j) == want_index.at(j), (step, s, j)
         assert ahead["v"] == want_ahead, (step, s)
     assert track.first > 0  # it did skip
+
+
+def test_only_the_junctions_a_game_vehicle_reaches_are_indexed_with_all_their_occupants():
+    """Vehicles at random places on their own copies of the path (one lane each), a random few
+    of them game vehicles: every junction a game vehicle reaches has the occupants (and their
+    order) of the index of everyone; the others are not indexed."""
+    rng = random.Random(9)
+    params = GameParams()
+    for _ in range(200):
+        n = rng.randint(1, 8)
+        ids = [f"v{k}" for k in range(n)]
+        lanes = {vid: f"L{k % 3}" for k, vid in enumerate(ids)}
+        paths = {ln: Path((ln,), ((ln, 0.0),), (2000.0,), (((0.0, 0.0), (2000.0, 0.0)),))
+                 for ln in set(lanes.values())}
+        obs = {vid: VehicleObservation(vid, lanes[vid], rng.uniform(0.0, 800.0),
+                                       rng.choice([0.0, 3.0, 13.9]), 0.0, 0.0, 0.0, 0.0,
+                                       LENGTH_M, 1.8) for vid in ids}
+        games = {vid: None for vid in ids if rng.random() < 0.3}
+
+        def tracks() -> dict[str, _Track]:
+            return {vid: _Track(paths[lanes[vid]], PASSAGES) for vid in ids}
+
+        here, index = _index(obs, tracks(), {}, params, 1.0, games)
+        _, everyone = _index(obs, tracks(), {}, params, 1.0, dict.fromkeys(ids))
+        reached = {pas.link.junction for g in games for pas in PASSAGES
+                   if here[g].s_m <= pas.s_end_m + LENGTH_M
+                   and pas.s_start_m - here[g].s_m <= here[g].reach_m}
+        for j in ("J0", "J1", "J2"):
+            assert index.at(j) == (everyone.at(j) if j in reached else ()), (j, obs, games)
