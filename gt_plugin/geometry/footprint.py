@@ -41,8 +41,6 @@ def pose(distance_m: float, approach_angle_rad: float) -> tuple[float, float, fl
     return distance_m * ex, distance_m * ey, approach_angle_rad + math.pi
 
 
-
-
 def _corners(x: float, y: float, heading: float, body: Body) -> list[tuple[float, float]]:
     c, s = math.cos(heading), math.sin(heading)
     hl, hw = body.length_m / 2, body.width_m / 2

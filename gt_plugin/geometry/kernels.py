@@ -125,8 +125,6 @@ def _footprint_to_segment(x: float, y: float, h: float, half_l: float, half_w: f
     return best
 
 
-
-
 @_compile
 def across_span(xs: np.ndarray, ys: np.ndarray, ss: np.ndarray, s_from_m: float,
                 s_to_m: float, x: float, y: float, heading: float, length_m: float,
@@ -139,11 +137,15 @@ def across_span(xs: np.ndarray, ys: np.ndarray, ss: np.ndarray, s_from_m: float,
     :func:`gt_plugin.perception.scene.across_path`'s whole computation, compiled: the bound, then
     ``footprint_within_m`` over the samples, the same operations in the same order."""
     n = max(int((s_to_m - s_from_m) / step_m), 1)
+    # the last sample may land an ulp past s_to (past a vertex where the poses jump): the bound
+    # covers every sample
     s_last = s_from_m + n * (s_to_m - s_from_m) / n
     centre, stretch = span_distance(xs, ys, ss, s_from_m, max(s_to_m, s_last), x, y)
+    # a chord between samples is within half its length of the path, and the footprint within
+    # half its diagonal of its centre; the slack absorbs rounding of the samples' positions
     half_chord = 0.5 * stretch * (s_to_m - s_from_m) / n
     if centre + half_chord + ROUNDING_M < limit_m:
-        return 1
+        return 1  # every point of the path is within a half chord of the samples' polyline
     half_l, half_w = length_m / 2, width_m / 2
     diagonal = math.hypot(half_l, half_w)
     if centre - half_chord - diagonal - ROUNDING_M >= limit_m:
@@ -179,6 +181,8 @@ def footprint_within(px: np.ndarray, py: np.ndarray, x: float, y: float, heading
     diagonal = math.hypot(half_l, half_w)
     if nearest - diagonal >= limit_m:
         return False
+    # a segment whose centre distance less the half diagonal is beyond the limit (with a margin
+    # for rounding) is beyond it from every edge too: only the others can decide
     for k in range(n):
         if to_centre[k] - diagonal < limit_m + ROUNDING_M and _footprint_to_segment(
                 x, y, heading, half_l, half_w, px[k], py[k], px[k + 1], py[k + 1]) < limit_m:
