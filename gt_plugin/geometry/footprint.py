@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gt_plugin.geometry.kernels import footprint_within
+from gt_plugin.geometry.kernels import footprint_distance, footprint_within
 
 __all__ = ["Body", "QCAR2_BODY", "pose", "footprints_overlap", "footprint_to_polyline_m",
            "footprint_within_m"]
@@ -67,46 +67,16 @@ def footprints_overlap(pose_1: tuple[float, float, float], body_1: Body,
     return True
 
 
-def _seg_seg(p: tuple[float, float], q: tuple[float, float], a: tuple[float, float],
-             b: tuple[float, float]) -> float:
-    """Shortest distance between segments pq and ab (0 where they cross)."""
-    def cross(o: tuple[float, float], u: tuple[float, float], v: tuple[float, float]) -> float:
-        return (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0])
-
-    d1, d2 = cross(a, b, p), cross(a, b, q)
-    d3, d4 = cross(p, q, a), cross(p, q, b)
-    if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)):
-        return 0.0
-    return min(_pt_seg(p, a, b), _pt_seg(q, a, b), _pt_seg(a, p, q), _pt_seg(b, p, q))
-
-
-def _pt_seg(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    span = dx * dx + dy * dy
-    f = 0.0 if span == 0 else max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / span))
-    return math.hypot(p[0] - (a[0] + f * dx), p[1] - (a[1] + f * dy))
-
-
 def footprint_to_polyline_m(pose_xyh: tuple[float, float, float], body: Body,
                             points: list[tuple[float, float]]) -> float:
-    """Shortest distance from a rectangular footprint to a polyline [m] (0 where they cross):
-    whether a vehicle standing there is across a path, measured, not guessed from bands."""
-    x, y, h = pose_xyh
-    c, s = math.cos(h), math.sin(h)
-    hl, hw = body.length_m / 2, body.width_m / 2
-    for px, py in points:  # a stretch of the path inside the footprint
-        u, v = (px - x) * c + (py - y) * s, -(px - x) * s + (py - y) * c
-        if abs(u) <= hl and abs(v) <= hw:
-            return 0.0
-    r = _corners(x, y, h, body)
-    edges = list(zip(r, r[1:] + r[:1]))
-    best = math.inf
-    for a, b in zip(points, points[1:]):
-        for p, q in edges:
-            best = min(best, _seg_seg(p, q, a, b))
-            if best == 0.0:
-                return 0.0
-    return best
+    """Shortest distance from a rectangular footprint to a polyline [m] (0 where they cross; inf
+    for no segment and no point inside): whether a vehicle standing there is across a path,
+    measured, not guessed from bands (compiled:
+    :func:`gt_plugin.geometry.kernels.footprint_distance`)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return float(footprint_distance(np.ascontiguousarray(p[:, 0]),
+                                    np.ascontiguousarray(p[:, 1]), pose_xyh[0], pose_xyh[1],
+                                    pose_xyh[2], body.length_m, body.width_m))
 
 
 def footprint_within_m(pose_xyh: tuple[float, float, float], body: Body,

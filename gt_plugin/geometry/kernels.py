@@ -13,7 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["span_distance", "across_span", "footprint_within", "warm_up_geometry", "ROUNDING_M"]
+__all__ = ["span_distance", "across_span", "footprint_within", "footprint_distance",
+           "warm_up_geometry", "ROUNDING_M"]
 
 ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
@@ -73,12 +74,13 @@ def warm_up_geometry() -> None:
     span_distance(a, a, a, 0.0, 1.0, 0.5, 0.5)
     across_span(a, a, a, 0.0, 1.0, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5, 0.5)
     footprint_within(a, a, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5)
+    footprint_distance(a, a, 0.5, 0.5, 0.0, 1.0, 1.0)
 
 
 @_compile
 def _seg_seg(px: float, py: float, qx: float, qy: float, ax: float, ay: float, bx: float,
              by: float) -> float:
-    """:func:`gt_plugin.geometry.footprint._seg_seg`, the same operations in the same order."""
+    """Shortest distance between segments pq and ab (0 where they cross)."""
     d1 = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
     d2 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax)
     d3 = (qx - px) * (ay - py) - (qy - py) * (ax - px)
@@ -91,8 +93,8 @@ def _seg_seg(px: float, py: float, qx: float, qy: float, ax: float, ay: float, b
 
 @_compile
 def _pt_seg(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
-    """:func:`gt_plugin.geometry.footprint._pt_seg` (``hypot``: libm's, where Python's may
-    differ in the last bit; only a distance within that of the limit could be judged apart)."""
+    """A point's distance to segment ab (``hypot``: libm's; before it was compiled, CPython's,
+    which may differ in the last bit)."""
     dx, dy = bx - ax, by - ay
     span = dx * dx + dy * dy
     f = 0.0 if span == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / span))
@@ -102,13 +104,13 @@ def _pt_seg(px: float, py: float, ax: float, ay: float, bx: float, by: float) ->
 @_compile
 def _footprint_to_segment(x: float, y: float, h: float, half_l: float, half_w: float,
                           ax: float, ay: float, bx: float, by: float) -> float:
-    """:func:`gt_plugin.geometry.footprint.footprint_to_polyline_m` for one segment."""
+    """The footprint's distance to one segment: 0 if an end is inside it, else the nearest of its
+    four edges (corners in ``footprint._corners``' order)."""
     c, s = math.cos(h), math.sin(h)
     for px, py in ((ax, ay), (bx, by)):
         u, v = (px - x) * c + (py - y) * s, -(px - x) * s + (py - y) * c
         if abs(u) <= half_l and abs(v) <= half_w:
             return 0.0
-    # the corners in _corners' order, each edge to the next
     cx = np.empty(5)
     cy = np.empty(5)
     k = 0
@@ -120,6 +122,26 @@ def _footprint_to_segment(x: float, y: float, h: float, half_l: float, half_w: f
     best = math.inf
     for e in range(4):
         best = min(best, _seg_seg(cx[e], cy[e], cx[e + 1], cy[e + 1], ax, ay, bx, by))
+        if best == 0.0:
+            return 0.0
+    return best
+
+
+@_compile
+def footprint_distance(px: np.ndarray, py: np.ndarray, x: float, y: float, heading: float,
+                       length_m: float, width_m: float) -> float:
+    """:func:`gt_plugin.geometry.footprint.footprint_to_polyline_m` of the polyline ``px, py``:
+    0 if a vertex is inside the footprint, else the nearest segment's distance (inf for none)."""
+    c, s = math.cos(heading), math.sin(heading)
+    half_l, half_w = length_m / 2, width_m / 2
+    for k in range(len(px)):  # a stretch of the path inside the footprint
+        u, v = (px[k] - x) * c + (py[k] - y) * s, -(px[k] - x) * s + (py[k] - y) * c
+        if abs(u) <= half_l and abs(v) <= half_w:
+            return 0.0
+    best = math.inf
+    for k in range(len(px) - 1):
+        best = min(best, _footprint_to_segment(x, y, heading, half_l, half_w, px[k], py[k],
+                                               px[k + 1], py[k + 1]))
         if best == 0.0:
             return 0.0
     return best

@@ -11,9 +11,13 @@ import random
 import pytest
 
 from gt_plugin.geometry import Body, footprint_to_polyline_m, footprint_within_m
-from gt_plugin.geometry.footprint import _seg_seg
+from gt_plugin.geometry.kernels import _seg_seg as _seg_seg_xy
 
 CAR = Body(4.0, 2.0)
+
+
+def _seg_seg(p, q, a, b) -> float:
+    return _seg_seg_xy(*p, *q, *a, *b)
 
 
 def _to_world(pose: tuple[float, float, float], u: float, v: float) -> tuple[float, float]:

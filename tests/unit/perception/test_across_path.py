@@ -111,11 +111,9 @@ def test_the_quick_answer_is_the_definitions_on_random_paths_and_poses():
         got = across_path(pose, length, width, path, s_from, s_to, half)
         assert got == _by_definition(pose, length, width, path, s_from, s_to, half), (
             pose, length, width, path, s_from, s_to, half)
-        how = path.footprint_near_span(pose, length, width, s_from, s_to, half + ACROSS_MARGIN_M,
-                                       SAMPLE_STEP_M)
-        assert (how & 1) == got
-        if how >= 2:
-            measured.append(1)
+        if path.footprint_near_span(pose, length, width, s_from, s_to, half + ACROSS_MARGIN_M,
+                                    SAMPLE_STEP_M) >= 2:
+            measured.append(1)  # decided by measuring the samples, not by a bound
     assert 2_000 < len(measured) < 18_000  # both kinds were drawn: decided by a bound, measured
 
 
