@@ -62,7 +62,10 @@ apart, so of such a pair only the second guards against the first, by a rule bot
 same states: a Stackelberg leader is first against a follower, two ``auto`` cars go by the
 ``auto`` rule, and any other pair (two Nash cars, two leaders, two followers) puts first the car
 clearly nearer its conflict point (by more than their estimates can differ) while the other can
-still stop before its zone; neither is first when they are about level, and both guard. A
+still stop before its zone (the filter's own zone, longer where the paths meet obliquely);
+neither is first when they are about level, and both guard. A car the other cannot see (SUMO's
+loop shows each vehicle only every lane's front approacher) is never first, and guards the
+other without counting on a start delay of it. A
 consistent hierarchy, or a clear arrival order, then costs no time; two cars level with each
 other never enter together (the filter) and never wait for ever (deadlock breaking). Exchanged
 over the link: the states the paper's cars send, and, once, each car's role and policy.
@@ -469,8 +472,11 @@ def _clearly_first(view: EgoView, e: Encounter, a_mps2: float, b_mps2: float, dt
     margin = options.clearance_m + 2 * (unc.own_position_m + unc.other_position_m) + 2 * drift
     if e.ego_distance_m >= e.other_distance_m - margin:
         return False
-    clear_o = (e.other_length_m + view.width_m) / 2 + options.clearance_m \
-        + 2 * unc.other_position_m
+    # the other's zone is the filter's own: longer than the footprints where the paths meet
+    # obliquely (an 8-degree crossing's begins 15 m before the point, arterial4x4_unsig)
+    o_in, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                           e.crossing_angle_rad, e.other_band_m)
+    clear_o = o_in + options.clearance_m + 2 * unc.other_position_m
     to_entry = e.other_distance_m - unc.other_position_m - drift - clear_o
     v1 = v_o + a_mps2 * (unc.latency_s + dt_s)  # the fastest it may be after this step
     b = min(b_mps2, view.brake_decel_mps2)  # a partner of the same kind brakes as the ego does
@@ -531,8 +537,10 @@ class SafetyFilter:
             guard.append(e)
         if not guard:
             return
+        # at rest, one that cannot see the ego does not guard it either: it may start at once
+        prompt = frozenset(e.other_id for e in guard if not e.ego_seen)
         accel, changed = filter_command(view, draft.accel_mps2, [a * k for a in acts], p.dt_s,
-                                        guard, a_max, b_max, self.options, static)
+                                        guard, a_max, b_max, self.options, static, prompt)
         if changed:
             draft.accel_mps2 = accel
             draft.note = "filter"
@@ -545,8 +553,8 @@ class SafetyFilter:
         vehicles, by the ``auto`` rule), else the one clearly nearer its conflict point, while
         the other can still stop before its zone; once first, the ego stays first while it is
         the nearer of the two (module docstring)."""
-        if not (e.other_is_game and e.other_policy == self.policy_name):
-            return False
+        if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
+            return False  # no such filter, or it cannot see the ego
         mine, theirs = self.role, e.other_role
         if {mine, theirs} == {"leader", "follower"}:
             return mine == "leader"

@@ -13,7 +13,13 @@ other if either
 (b) **the ego clears its zone first**: going on at ``max(u, 0)`` it leaves the zone at least
     ``headway_s`` before the earliest moment the other could enter its own, accelerating at the
     bound ``a_other`` from the largest speed and nearest position its uncertainty allows (one at
-    rest no sooner than ``start_delay_s``).
+    rest no sooner than ``start_delay_s``, unless it does not guard the ego).
+
+Against several, (b) binds beyond its own zone: going on through a zone it can no longer stop
+before, the ego cannot stop in between either, so every other zone that begins before it could
+stand again once past those must pass (b) too (zones on one path overlap where two streams lie
+close; stopping before the second, inside the first, is no way out). A zone whose other stands
+and stays asks nothing.
 
 The filter keeps the game's command when it is safe against every other vehicle; otherwise it
 takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
@@ -134,12 +140,14 @@ def in_the_others_way(view: EgoView, e: Encounter) -> bool:
 
 
 def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: SafetyOptions,
-                     unc: Uncertainty, static: bool = False) -> tuple[float, float, float, float]:
+                     unc: Uncertainty, static: bool = False,
+                     prompt: bool = False) -> tuple[float, float, float, float]:
     """(ego's distance to its zone entry, to its zone exit, the other's earliest entry time, the
     other's distance to its zone exit) for one encounter, uncertainty included (world units).
 
     ``static``: the other stands and stays (it yields by the deadlock rule): it never enters, or
-    it stands in the way already (:func:`standing_in_the_way`)."""
+    it stands in the way already (:func:`standing_in_the_way`). ``prompt``: the other, at rest,
+    may start at once (it does not guard the ego: no ``start_delay_s``)."""
     a = e.crossing_angle_rad
     grow_me = options.clearance_m + unc.own_position_m
     grow_o = options.clearance_m + unc.other_position_m
@@ -160,7 +168,7 @@ def zone_clear_times(view: EgoView, e: Encounter, a_other: float, options: Safet
         v_o * unc.latency_s + a_o * unc.latency_s ** 2 / 2)
     v_o = v_o + a_o * unc.latency_s
     delay = options.start_delay_s if e.other_speed_mps <= 0.0 and unc.other_speed_mps == 0.0 \
-        else 0.0
+        and not prompt else 0.0
     t_in = delay + time_to_cover_s(d_o - o_in - grow_o, v_o, a_o)
     return entry, leave, t_in, d_o + o_out + grow_o
 
@@ -172,16 +180,37 @@ def _stop_m(view: EgoView, v: float, dt: float, b: float) -> float:
 
 def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, float]],
           dt: float, b: float, options: SafetyOptions, unc: Uncertainty) -> tuple[bool, float]:
-    """Whether command ``u`` is safe against every zone, and its worst margin [s] under (b)."""
+    """Whether command ``u`` is safe against every zone, and its worst margin [s] under (b).
+
+    A zone it can no longer stop before, it must clear first (b), driving on through it; so must
+    it clear any other zone that begins before it could stop again once past those (zones on one
+    path overlap where two streams lie close: stopping before the second, inside the first, is
+    no way out)."""
     v1 = max(view.speed_mps + unc.own_speed_mps + u * dt, 0.0)  # the fastest it may then be
     v1_low = max(view.speed_mps - unc.own_speed_mps + u * dt, 0.0)  # ... and the slowest
     lag = view.brake_delay_s  # its drivetrain answers a throttle no sooner than a brake
+    stop = _stop_m(view, v1, dt, b)
+    # (a): after this step, full braking still stops it before the zone; a zone the other
+    # never enters (it stands and stays) asks nothing
+    late = [z for z in zones if z[0] - stop < 0 and z[2] < math.inf]
+    if not late:
+        return True, math.inf
+    early = [z for z in zones if z[0] - stop >= 0]
+    past = max(z[1] for z in late)
+    while early:
+        # the fastest it may be where it has left them, going on at max(u, 0), and where it
+        # could stand again from there
+        v_out = math.sqrt(v1 * v1 + 2 * max(u, 0.0) * max(past, 0.0))
+        again = past + stopping_distance_m(v_out, b, lag)
+        more = [z for z in early if z[0] < again]
+        if not more:
+            break
+        late += more
+        early = [z for z in early if z[0] >= again]
+        past = max(past, max(z[1] for z in more))
     worst = math.inf
     ok = True
-    for to_entry, to_exit, t_in, _ in zones:
-        # (a): after this step, full braking still stops it before its zone
-        if to_entry - _stop_m(view, v1, dt, b) >= 0:
-            continue
+    for _, to_exit, t_in, _ in late:
         # (b): going on at max(u, 0) from its slowest speed it leaves before the other comes in
         rest = to_exit - v1_low * (dt + lag)
         t_out = dt + lag + time_to_cover_s(rest, v1_low, max(u, 0.0)) if rest > 0 else \
@@ -196,7 +225,8 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
 def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float], dt: float,
                    encounters: Sequence[Encounter], a_max: float, b_max: float,
                    options: SafetyOptions = SafetyOptions(),
-                   static: frozenset[str] = frozenset()) -> tuple[float, bool]:
+                   static: frozenset[str] = frozenset(),
+                   prompt: frozenset[str] = frozenset()) -> tuple[float, bool]:
     """The command to apply instead of ``accel_mps2`` (world units), and whether it changed.
 
     Parameters
@@ -217,9 +247,12 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         Clearance, headway, start delay.
     static
         Vehicles that stand and stay (see :func:`zone_clear_times`).
+    prompt
+        Vehicles that may start at once from rest (see :func:`zone_clear_times`).
     """
     unc = view.uncertainty
-    zones = [zone_clear_times(view, e, a_max, options, unc, e.other_id in static)
+    zones = [zone_clear_times(view, e, a_max, options, unc, e.other_id in static,
+                              e.other_id in prompt)
              for e in encounters if e.known and not zone_cleared(view, e)]
     zones = [z for z in zones if z[3] > 0]  # the other has left its zone: nothing to keep
     if not zones:

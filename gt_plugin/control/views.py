@@ -66,6 +66,10 @@ class Encounter(NamedTuple):
         The other's centre to the place inside the junction where the world holds it while its
         link must give way (SUMO's internal junction on a turn that waits inside) [m]; NaN where
         its way through has none, or the stage does not know.
+    ego_seen
+        Whether the other sees the ego (False where the stage shows each vehicle only some of the
+        others: SUMO's loop indexes only the front approacher of each lane). A vehicle the other
+        does not see cannot count on it to keep out of its way.
     """
 
     other_id: str
@@ -92,6 +96,7 @@ class Encounter(NamedTuple):
     ego_across_path: bool | None = None
     ego_entry_m: float | None = None
     other_wait_m: float = math.nan
+    ego_seen: bool = True
 
 
 class MutualEncounter(NamedTuple):

@@ -228,6 +228,13 @@ class JunctionIndex:
                 to_start_m == cur.to_start_m and vehicle_id < cur.vehicle_id):
             lanes[link.from_lane] = Occupant(vehicle_id, passage, to_start_m)
 
+    def seen(self, junction: str, from_lane: str, vehicle_id: str) -> bool:
+        """Whether the others find ``vehicle_id``, approaching ``junction`` on ``from_lane``,
+        among its occupants (it is that lane's front approacher)."""
+        front = self._front.get(junction)
+        cur = front.get(from_lane) if front else None
+        return cur is not None and cur.vehicle_id == vehicle_id
+
     def at(self, junction: str) -> tuple[Occupant, ...]:
         """Every occupant of the junction: those inside, then the front approacher of each lane."""
         got = self._lists.get(junction)

@@ -61,6 +61,9 @@ class Meeting(NamedTuple):
     other_wait_m
         The other's centre to the internal junction on its link where SUMO holds a vehicle of a
         minor link until its foes are by (:attr:`Link.wait_m`) [m]; NaN where its link has none.
+    ego_seen
+        Whether the other finds the ego in its own look (False: the ego approaches behind
+        another vehicle on its lane, and only each lane's front approacher is indexed).
     """
 
     other_id: str
@@ -79,6 +82,7 @@ class Meeting(NamedTuple):
     ego_across_path: bool | None = None
     ego_entry_m: float | None = None
     other_wait_m: float = math.nan
+    ego_seen: bool = True
 
 
 class Look(NamedTuple):
@@ -251,6 +255,7 @@ class LinkScene:
                         and ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
                     room = lead[1] - to_exit
             my_state = None
+            me_seen = None
             for occ in at(mlink.junction):
                 oid = occ.vehicle_id
                 if oid == gid:
@@ -277,6 +282,8 @@ class LinkScene:
                     continue  # the nearest meeting with a vehicle is the one that matters
                 if my_state is None:
                     my_state = self._state(mine)
+                    me_seen = mine.s_start_m <= s_me or self._index.seen(
+                        mlink.junction, mlink.from_lane, gid)
                 o_state = self._state(opas)
                 other = self.sighting(oid)
                 d_other = occ.to_start_m + c.s_b
@@ -291,7 +298,7 @@ class LinkScene:
                             occ.to_start_m <= 0 or _on_internal_lane_of(other.lane_id,
                                                                         olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
-                            occ.to_start_m + olink.wait_m)
+                            occ.to_start_m + olink.wait_m, bool(me_seen))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -136,3 +136,27 @@ def test_with_nothing_safe_it_brakes_fully_unless_braking_leaves_it_in_the_other
     got, changed = filter_command(_view(10.0, enc=(blocker,)), 8.0, ACTS, DT, [blocker], 10.0,
                                   8.0, OPT)
     assert changed and got == -8.0
+
+
+def test_a_zone_it_must_clear_first_makes_it_clear_every_zone_it_cannot_stop_between():
+    """Two zones on its path: the first it can no longer stop before (it clears it well ahead of
+    its other); the second it could stop before on its own, but it begins inside the first, so
+    stopping there is no way out: its other, arriving in 0.5 s, must find it gone too."""
+    v, u, b = 8.0, 0.0, 8.0
+    stop = stopping_distance_m(v, b, DT)  # after one more step at u = 0: 4.8 m
+    first = (stop - 1.0, 6.0, 5.0, 5.0)
+    second = (stop + 0.2, 9.0, 0.5, 5.0)  # alone: (a) holds
+    assert _safe(_view(v), u, [second], DT, b, OPT, Uncertainty())[0]
+    assert _safe(_view(v), u, [first], DT, b, OPT, Uncertainty())[0]
+    ok, worst = _safe(_view(v), u, [first, second], DT, b, OPT, Uncertainty())
+    assert not ok and worst == pytest.approx(_margin(v, u, (0.0,) + second[1:], b, 0.0, 0.0))
+    # beyond where it can stand again once past the first (its exit plus its stopping distance
+    # from the speed it has there), the second asks only (a)
+    again = 6.0 + stopping_distance_m(v, b)
+    assert _safe(_view(v), u, [first, (again + 1e-6, again + 4, 0.5, 5.0)], DT, b, OPT,
+                 Uncertainty())[0]
+    assert not _safe(_view(v), u, [first, (again - 1e-6, again + 4, 0.5, 5.0)], DT, b, OPT,
+                     Uncertainty())[0]
+    # a zone whose other never comes (it stands and stays) asks nothing, inside it or not
+    never = (stop - 1.0, 6.0, math.inf, 5.0)
+    assert _safe(_view(v), u, [never, second], DT, b, OPT, Uncertainty())[0]

@@ -12,7 +12,7 @@ from gt_plugin.control import EgoView, Encounter, Uncertainty
 from gt_plugin.control.kinematics import stopping_distance_m
 from gt_plugin.control.policy import PARTNER, Candidate, Draft
 from gt_plugin.control.safe import STANDING, SafetyFilter, _clearly_first
-from gt_plugin.control.safety import SafetyOptions
+from gt_plugin.control.safety import SafetyOptions, zone_reach_m
 from gt_plugin.game import GameParams
 
 P = GameParams()
@@ -174,3 +174,30 @@ def test_a_standing_deadlock_member_is_guarded_as_standing_even_if_it_would_defe
     assert _apply("leader", e, status=PARTNER, speed=8.0).note == ""  # defers: not guarded
     d = _apply("leader", e, status=STANDING, speed=8.0)
     assert d.note == "filter" and d.accel_mps2 < 0.0
+
+
+def test_the_others_zone_is_the_filters_own_where_paths_meet_obliquely():
+    """At 20 degrees the other's zone begins ``footprint_half_m`` before the point, far beyond
+    the footprints at a right angle: it must be able to stop before that."""
+    angle = math.radians(20)
+    v_other = 6.0
+    reach, _ = zone_reach_m(L, W, W, angle, None)
+    assert reach > (L + W) / 2 + 3.0
+    v1 = v_other + A * DT
+    need = reach + 2 * OPT.clearance_m + stopping_distance_m(v1, B, DT)
+    view = _view(5.0)
+    ok = Encounter("b", -50.0, need + 1e-6, v_other, angle, L, W, other_is_game=True,
+                   other_policy="safe")
+    late = ok._replace(other_distance_m=need - 1e-6)
+    assert _clearly_first(view, ok, A, B, DT, OPT)
+    assert not _clearly_first(view, late, A, B, DT, OPT)
+
+
+def test_a_vehicle_the_other_cannot_see_never_counts_on_it():
+    """SUMO's loop shows each vehicle only the front approacher of every lane: one behind
+    another on its lane is in nobody's look, so nobody guards against it."""
+    e = _enc(-20.0, 200.0, 0.0, other_role="follower")
+    assert _filter("leader")._defers_to_me(_view(8.0, e), e, A, B)
+    hidden = e._replace(ego_seen=False)
+    assert not _filter("leader")._defers_to_me(_view(8.0, hidden), hidden, A, B)
+    assert not _filter("")._defers_to_me(_view(8.0, hidden), hidden._replace(other_role=""), A, B)

@@ -95,3 +95,35 @@ def test_the_other_is_inside_once_its_front_is_on_that_junctions_internal_lane()
     # on another junction's internal lane, 2 m before this one's start: not inside this one (the
     # lane here is only a label; before, any internal lane made it inside)
     assert not _meeting("W_in", 30.0, ":a_0_0", 2.0).other_inside
+
+
+def _ego_seen(ego_to_b_m: float, ahead_to_b_m: float | None) -> bool:
+    """Whether the car on S->N finds the ego at ``b``, the ego's centre ``ego_to_b_m`` before b's
+    start on M (negative: past it), with another car on M ``ahead_to_b_m`` before it (None:
+    none)."""
+    src = TwoJunctions()
+    table = LinkTable(src)
+    mine = table.passages(build_path(src, "W_in", ["W_in", "M", "E_out"]))
+    other = table.passages(build_path(src, "S_in", ["S_in", "N_out"]))
+    index = JunctionIndex()
+    index.add("o", other[0], 10.0)
+    index.add("ego", mine[1], ego_to_b_m)  # as the loop indexes every vehicle, the ego too
+    if ahead_to_b_m is not None:
+        index.add("ahead", mine[1], ahead_to_b_m)
+    s_ego = mine[1].s_start_m - ego_to_b_m
+    seen = {"o": Sighting("o", True, other[0].s_start_m - 10.0, 8.0, L, W, "S_in", True)}
+    scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index,
+                      {"ego": mine, "o": other, "ahead": mine}, seen.get, _Reads())
+    lane = "M" if ego_to_b_m > 0 else ":b_0_0"
+    look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id=lane))
+    (m,) = [m for m in look.meetings if m.other_id == "o"]
+    found = [occ.vehicle_id for occ in index.at("b")]
+    assert m.ego_seen is ("ego" in found)  # what the meeting says is what the other's look finds
+    return m.ego_seen
+
+
+def test_the_ego_is_seen_at_a_junction_as_its_lanes_front_approacher_or_inside():
+    assert _ego_seen(3.0, None)
+    assert not _ego_seen(3.0, 1.0)  # behind another car on its lane: in nobody's look
+    assert _ego_seen(3.0, 5.0)  # the other car is behind it
+    assert _ego_seen(-1.0, 1.0)  # inside: every occupant inside is kept
