@@ -1,8 +1,8 @@
 """Comparing fresh runs with the stored baseline (``tests/baseline/data``): helpers for the tests.
 
-Rows are compared on every column both sides have but the wall-clock ones and the package's
-version (a release moves it, not a figure), so a new column (a results file that records more)
-does not count as a change, while any figure that moves does.
+Rows are compared on every column both sides have but the wall-clock ones, the package's
+version (a release moves it, not a figure) and a batch's trial count, so a new column (a results
+file that records more) does not count as a change, while any figure that moves does.
 """
 
 from __future__ import annotations
@@ -18,7 +18,9 @@ __all__ = ["TIMING", "NOT_COMPARED", "differences", "table_differences", "run_di
 
 TIMING = frozenset({"decision_mean_us", "decision_p95_us", "decision_wcet_us",
                     *RUN_WALL, *TRAFFIC_WALL})
-NOT_COMPARED = TIMING | {"version"}
+# the batch's trial count is how many trials it ran, not a figure of any row (the default run
+# compares the first trials of a stored 100-trial table)
+NOT_COMPARED = TIMING | {"version", "trials"}
 
 
 def differences(got: list[dict[str, str]], want: list[dict[str, str]],
