@@ -201,3 +201,21 @@ def test_a_vehicle_the_other_cannot_see_never_counts_on_it():
     hidden = e._replace(ego_seen=False)
     assert not _filter("leader")._defers_to_me(_view(8.0, hidden), hidden, A, B)
     assert not _filter("")._defers_to_me(_view(8.0, hidden), hidden._replace(other_role=""), A, B)
+
+
+def test_a_vehicle_the_other_cannot_see_counts_on_no_start_delay_of_it():
+    """A partner at rest is assumed to start no sooner than ``start_delay_s``, because it guards
+    the ego; one that cannot see the ego does not, and may start at once. Somewhere between 6 and
+    20 m before the point at 6 m/s, the ego can slip through ahead of a delayed start (the
+    partner stands 6 m before the point) but not ahead of a prompt one."""
+    found = []
+    for d_me in [x / 10 for x in range(60, 200)]:
+        seen = _enc(d_me, 6.0, 0.0)
+        unseen = seen._replace(ego_seen=False)
+        delayed, prompt = _apply("", seen, accel=A, speed=6.0), _apply("", unseen, accel=A,
+                                                                        speed=6.0)
+        if delayed.note == "" and prompt.note == "filter":
+            found.append(d_me)
+        # never the other way round: not being seen only takes commands away
+        assert not (prompt.note == "" and delayed.note == "filter"), d_me
+    assert found, "no distance where the start delay decides"
