@@ -38,6 +38,13 @@ mode 55 lets the game's vehicles do it, and one standing inside blocks every cro
 ``safe`` vehicle whose exit has no room for it (``EgoView.exit_room_m`` below its length) stops
 before the junction if it still can (``note = "keep clear"``).
 
+**Follow the one merged ahead** (:class:`FollowMerged`). Where two ways end on one lane, a
+vehicle whose centre is past the merge point and further along than the ego's is ahead of it:
+the ego follows it (its filter keeps it able to stop behind the disc around the other's
+footprint, 1 m to spare) instead of playing with it, giving way to it or staying out of its zone,
+which on an oblique merge begins many metres before the point. Side by side (no room behind it),
+it is a conflict as any other.
+
 **The world's right of way toward the world's drivers.** SUMO's own vehicles give way by SUMO's
 rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 
@@ -103,7 +110,8 @@ from typing import ClassVar
 from gt_plugin.control.controllers import Controller
 from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
 from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
-                                      Rule, SelectPartners, WithinReach, paper_rules)
+                                      Rule, SelectPartners, WithinReach, follow_accel,
+                                      paper_rules)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
                                       standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
@@ -121,6 +129,43 @@ WAIT_SLACK_M = 0.1  # SUMO stops a vehicle POSITION_EPS (0.1 m) short of a lane'
 
 WORLD_YIELDS = "world yields"  # a candidate's status: a driver of the world that will give way
 STANDING = "standing"  # ... a deadlock member that stands and yields by the shared rule
+MERGED_AHEAD = "merged ahead"  # ... one ahead of the ego on the lane their ways merge into
+
+
+def merged_gap_m(view: EgoView, e: Encounter) -> float | None:
+    """For a vehicle whose way merges with the ego's and whose centre is past the merge point and
+    further along than the ego's (the ego before the point or past it too): the room from the
+    ego's front to the disc around the other's footprint, along the merged way, less both
+    position bounds [m]. None for any other encounter, and where that room is not positive (side
+    by side: a conflict as any other).
+
+    Past the point the two ways are one, so the other's centre is on the ego's way ahead of it:
+    the ego follows it, and stopping within this room keeps their footprints apart."""
+    if not (e.merges and e.known and e.other_distance_m < 0.0
+            and e.other_distance_m < e.ego_distance_m):
+        return None
+    unc = view.uncertainty
+    gap = (e.ego_distance_m - e.other_distance_m - view.length_m / 2
+           - math.hypot(e.other_length_m, e.other_width_m) / 2
+           - unc.own_position_m - unc.other_position_m)
+    return gap if gap > 0.0 else None
+
+
+@dataclass(frozen=True)
+class FollowMerged:
+    """A vehicle ahead of the ego past the point where their ways merge is followed, not played
+    with (:func:`merged_gap_m`): the game leaves it out (:data:`MERGED_AHEAD`); the filter keeps
+    the ego able to stop behind it instead of before its zone, which on an oblique merge begins
+    many metres before the point (an 6-degree merge's 21 m: a queue through a merge would then
+    move one car per zone)."""
+
+    name: str = "follow merged"
+    acts_alone: ClassVar[bool] = False
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        for c in draft.candidates:
+            if c.status == PARTNER and merged_gap_m(view, c.seen) is not None:
+                c.status = MERGED_AHEAD
 
 
 @dataclass(frozen=True)
@@ -423,6 +468,8 @@ class GiveWay:
         for e in view.encounters:
             if not (e.known and e.other_keeps_rules) or cleared(view, e):
                 continue
+            if merged_gap_m(view, e) is not None:
+                continue  # past the merge already: the ego follows it (the filter)
             entry = e.ego_entry_m - view.length_m / 2 if e.ego_entry_m is not None else -1.0
             if entry > 0 and waits_in_the_way(view, e):
                 # SUMO's drivers wait inside only for their foes, the ego perhaps: it cannot pass
@@ -502,7 +549,10 @@ class SafetyFilter:
     encounter whose zone is not cleared (out of the game's reach included), but for a world
     driver that will give way (:func:`world_yields`), a pair a red light keeps apart, and a
     partner that defers to the ego; deadlock members standing by the shared rule
-    (:data:`STANDING`) are guarded as standing still."""
+    (:data:`STANDING`) are guarded as standing still. A vehicle merged ahead
+    (:func:`merged_gap_m`) is followed instead: the command is kept only if the ego can still
+    stop within the room behind it after this step (1 m to spare), else the braking that stops
+    it there."""
 
     params: GameParams
     role: str
@@ -528,19 +578,38 @@ class SafetyFilter:
             return
         static = frozenset(c.seen.other_id for c in draft.candidates if c.status == STANDING)
         guard = []
+        room = math.inf  # behind every vehicle merged ahead of the ego (it follows them)
         for e in view.encounters:
-            if not e.known or zone_cleared(view, e):
+            if not e.known:
+                continue
+            # asked before the zone: one that has left it is still ahead on the merged lane, and
+            # SUMO's car-following sees it only once both are on one lane
+            gap = merged_gap_m(view, e)
+            if gap is not None:
+                room = min(room, gap)
+                continue
+            if zone_cleared(view, e):
                 continue
             if e.other_id not in static and (world_yields(view, e) or signal_separates(e)
                                              or self._defers_to_me(view, e, a_max, b_max)):
                 continue
             guard.append(e)
-        if not guard:
-            return
-        # at rest, one that cannot see the ego does not guard it either: it may start at once
-        prompt = frozenset(e.other_id for e in guard if not e.ego_seen)
-        accel, changed = filter_command(view, draft.accel_mps2, [a * k for a in acts], p.dt_s,
-                                        guard, a_max, b_max, self.options, static, prompt)
+        accel, changed = draft.accel_mps2, False
+        if guard:
+            # at rest, one that cannot see the ego does not guard it either: it may start at once
+            prompt = frozenset(e.other_id for e in guard if not e.ego_seen)
+            accel, changed = filter_command(view, accel, [a * k for a in acts], p.dt_s, guard,
+                                            a_max, b_max, self.options, static, prompt)
+        if room < math.inf:
+            # the command kept only if the ego can still stop within the room after this step
+            # (1 m to spare, as car-following's), else the braking that stops it there
+            v1 = max(view.speed_mps + accel * p.dt_s, 0.0)
+            b = min(b_max, view.brake_decel_mps2)
+            if v1 * p.dt_s + stopping_distance_m(v1, b, p.dt_s + view.brake_delay_s) \
+                    > room - 1.0:
+                behind = follow_accel(view, room)
+                if behind < accel:
+                    accel, changed = behind, True
         if changed:
             draft.accel_mps2 = accel
             draft.note = "filter"
@@ -583,7 +652,8 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     rules = paper_rules(controller, options)
     params = controller.params
     assert params is not None  # paper_rules checked it
-    _insert(rules, SelectPartners, WorldYields(), PredictReports(), InflateSafety(params))
+    _insert(rules, SelectPartners, WorldYields(), FollowMerged(), PredictReports(),
+            InflateSafety(params))
     _insert(rules, WithinReach, BreakDeadlocks(options.liveness))
     rules += [KeepClear(), GiveWay(), SafetyFilter(params, controller.role, name, options.safety)]
     return rules

@@ -70,6 +70,9 @@ class Encounter(NamedTuple):
         Whether the other sees the ego (False where the stage shows each vehicle only some of the
         others: SUMO's loop indexes only the front approacher of each lane). A vehicle the other
         does not see cannot count on it to keep out of its way.
+    merges
+        The two ways end on one lane (a merge; False where the stage does not know): past the
+        point one follows the other.
     """
 
     other_id: str
@@ -97,6 +100,7 @@ class Encounter(NamedTuple):
     ego_entry_m: float | None = None
     other_wait_m: float = math.nan
     ego_seen: bool = True
+    merges: bool = False
 
 
 class MutualEncounter(NamedTuple):

@@ -64,6 +64,8 @@ class Meeting(NamedTuple):
     ego_seen
         Whether the other finds the ego in its own look (False: the ego approaches behind
         another vehicle on its lane, and only each lane's front approacher is indexed).
+    merges
+        The two ways end on one lane (a merge): past the point one follows the other.
     """
 
     other_id: str
@@ -83,6 +85,7 @@ class Meeting(NamedTuple):
     ego_entry_m: float | None = None
     other_wait_m: float = math.nan
     ego_seen: bool = True
+    merges: bool = False
 
 
 class Look(NamedTuple):
@@ -298,7 +301,8 @@ class LinkScene:
                             occ.to_start_m <= 0 or _on_internal_lane_of(other.lane_id,
                                                                         olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
-                            occ.to_start_m + olink.wait_m, bool(me_seen))
+                            occ.to_start_m + olink.wait_m, bool(me_seen),
+                            mlink.to_lane == olink.to_lane)
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

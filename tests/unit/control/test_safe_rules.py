@@ -263,6 +263,7 @@ def test_the_safe_policy_adds_its_rules_around_the_papers():
     names = [r.name for r in make_policy("safe", NashController(P)).rules]
     paper = [r.name for r in make_policy("paper", NashController(P)).rules]
     assert [n for n in names if n in paper] == paper  # the paper's, in their order
-    assert names == ["select partners", "the world yields", "predict reports", "inflate safety",
+    assert names == ["select partners", "the world yields", "follow merged", "predict reports",
+                     "inflate safety",
                      "within reach", "break deadlocks", "play the game", "hold", "limits",
                      "follow diverging", "keep clear", "give way", "safety filter"]
