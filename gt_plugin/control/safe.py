@@ -156,7 +156,7 @@ class FollowMerged:
     """A vehicle ahead of the ego past the point where their ways merge is followed, not played
     with (:func:`merged_gap_m`): the game leaves it out (:data:`MERGED_AHEAD`); the filter keeps
     the ego able to stop behind it instead of before its zone, which on an oblique merge begins
-    many metres before the point (an 6-degree merge's 21 m: a queue through a merge would then
+    many metres before the point (a 6-degree merge's 21 m: a queue through a merge would then
     move one car per zone)."""
 
     name: str = "follow merged"
