@@ -16,6 +16,7 @@ from gt_plugin.geometry.junctions import JunctionIndex, LinkTable
 from gt_plugin.perception.knowledge import SUMO_KNOWS, EgoKnowledge, Sighting
 from gt_plugin.perception.scene import LinkScene
 from tests.unit.geometry.lanes import HandMadeLanes
+from tests.unit.perception.reads import MovingReads
 
 L, W = 5.0, 1.8
 
@@ -40,17 +41,6 @@ class TwoJunctions(HandMadeLanes):
         return (from_lane, to_lane) in {("W_in", "M"), ("M", "E_out")}, False
 
 
-class _Reads:
-    def link_states(self, from_lane):
-        return {}
-
-    def leader(self, vehicle_id, range_m):
-        return None
-
-    def pose(self, vehicle_id):
-        raise AssertionError("no pose is asked of cars that move")
-
-
 def _meeting(ego_front_on: str, ego_front_m: float, other_lane: str, other_to_start_m: float):
     """The ego's one meeting, at ``b``, with a car on S->N, the ego's front ``ego_front_m`` into
     lane ``ego_front_on``."""
@@ -67,7 +57,7 @@ def _meeting(ego_front_on: str, ego_front_m: float, other_lane: str, other_to_st
     seen = {"o": Sighting("o", True, other[0].s_start_m - other_to_start_m, 8.0, L, W,
                           other_lane, True)}
     scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index,
-                      {"ego": mine, "o": other}, seen.get, _Reads())
+                      {"ego": mine, "o": other}, seen.get, MovingReads())
     look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id=ego_front_on))
     (m,) = look.meetings
     assert math.isclose(m.ego_entry_m, mine[1].s_start_m - s_ego)
@@ -113,7 +103,7 @@ def _ego_seen(ego_to_b_m: float, ahead_to_b_m: float | None) -> bool:
     s_ego = mine[1].s_start_m - ego_to_b_m
     seen = {"o": Sighting("o", True, other[0].s_start_m - 10.0, 8.0, L, W, "S_in", True)}
     scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index,
-                      {"ego": mine, "o": other, "ahead": mine}, seen.get, _Reads())
+                      {"ego": mine, "o": other, "ahead": mine}, seen.get, MovingReads())
     lane = "M" if ego_to_b_m > 0 else ":b_0_0"
     look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id=lane))
     (m,) = [m for m in look.meetings if m.other_id == "o"]

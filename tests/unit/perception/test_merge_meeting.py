@@ -12,6 +12,7 @@ from gt_plugin.perception import view_of
 from gt_plugin.perception.knowledge import SUMO_KNOWS, EgoKnowledge, Sighting
 from gt_plugin.perception.scene import LinkScene
 from tests.unit.geometry.lanes import HandMadeLanes
+from tests.unit.perception.reads import MovingReads
 
 L, W = 5.0, 1.8
 
@@ -35,17 +36,6 @@ class MergeAndCross(HandMadeLanes):
         return (from_lane, to_lane) == ("W_in", "E_out"), False
 
 
-class _Reads:
-    def link_states(self, from_lane):
-        return {}
-
-    def leader(self, vehicle_id, range_m):
-        return None
-
-    def pose(self, vehicle_id):
-        raise AssertionError("no pose is asked of cars that move")
-
-
 def test_the_meeting_of_two_ways_onto_one_lane_is_a_merge_and_a_crossing_is_not():
     src = MergeAndCross()
     table = LinkTable(src)
@@ -61,7 +51,7 @@ def test_the_meeting_of_two_ways_onto_one_lane_is_a_merge_and_a_crossing_is_not(
         seen[v] = Sighting(v, True, pas.s_start_m - 10.0, 8.0, L, W, paths[v].lanes[0], False,
                            True)
     scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
-                      _Reads())
+                      MovingReads())
     ego = EgoKnowledge("ego", 30.0, 8.0, L, W, lane_id="W_in")
     merges = {m.other_id: m.merges for m in scene.look(ego).meetings}
     assert merges == {"m": True, "c": False}
