@@ -108,6 +108,8 @@ def zone_reach_m(length_m: float, width_m: float, other_width_m: float, angle_ra
 
 def zone_cleared(view: EgoView, e: Encounter) -> bool:
     """Whether either footprint has left the other's band (at the crossing's own angle)."""
+    if e.ego_distance_m >= 0 and e.other_distance_m >= 0:
+        return False  # neither is past the point, and both reaches are at least 0 (quick path)
     a = e.crossing_angle_rad
     _, me_out = zone_reach_m(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
     _, o_out = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass
-from typing import Iterator, NamedTuple, Protocol, Sequence
+from typing import Iterator, Mapping, NamedTuple, Protocol, Sequence
 
 from gt_plugin.geometry.paths import Conflict, LaneSource, Path, find_conflict, lane_path
 
@@ -164,6 +164,12 @@ class LinkTable:
             c = Conflict(min(s, end) - start, 0.0, 0.0, (0.0, 0.0))
             self._pairs[key] = c
         return c.s_a
+
+    @property
+    def known_conflicts(self) -> Mapping[tuple[int, int], Conflict | None]:
+        """The conflicts found so far, by ``(a.key, b.key)`` (what :meth:`conflict` answers for
+        a pair it has seen; a caller on a hot path looks here first)."""
+        return self._pairs
 
     def conflict(self, a: Link, b: Link) -> Conflict | None:
         """The first point along ``a`` where it meets ``b`` (arc lengths from each chain's start)."""

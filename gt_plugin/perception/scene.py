@@ -30,6 +30,7 @@ __all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene",
            "PairScene", "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
 
 BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
+_UNSEEN = object()  # a pair of links not in the conflict cache yet
 
 
 class Meeting(NamedTuple):
@@ -233,7 +234,7 @@ class LinkScene:
         half = length / 2
         reach = ego.reach_m
         links, get, at = self._links, self._get, self._index.at
-        conflict = links.conflict
+        conflict, known = links.conflict, links.known_conflicts
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap = math.inf, math.inf, math.inf
         # inside a junction: its centre past the start, or its front on one of that junction's
@@ -276,7 +277,9 @@ class LinkScene:
                         if ahead_of_me and rear_past < links.apart_after(mlink, olink):
                             gap = min(gap, my_front + rear_past)
                     continue
-                c = conflict(mlink, olink)
+                c = known.get((mlink.key, olink.key), _UNSEEN)
+                if c is _UNSEEN:
+                    c = conflict(mlink, olink)
                 if c is None:
                     continue
                 d_me = mine.s_start_m + c.s_a - s_me
@@ -315,7 +318,9 @@ class LinkScene:
                 ma, pa, ta = items[a]
                 for b in range(a + 1, len(items)):
                     mb, pb, tb = items[b]
-                    c = conflict(pa.link, pb.link)
+                    c = known.get((pa.link.key, pb.link.key), _UNSEEN)
+                    if c is _UNSEEN:
+                        c = conflict(pa.link, pb.link)
                     if c is not None:
                         mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
                                                       tb + c.s_b, c.angle_rad))

@@ -85,6 +85,10 @@ class _Track:
     path: Path | None
     passages: tuple[Passage, ...] = ()
     first: int = 0
+    offsets: dict[str, float] | None = field(init=False)  # the path's offset_of, as a dict
+
+    def __post_init__(self) -> None:
+        self.offsets = dict(self.path.offsets) if self.path is not None else None
 
 
 class _Here(NamedTuple):
@@ -136,6 +140,9 @@ class _Samples(Mapping[str, VehicleSample]):
 
     def get(self, vid: str, default: VehicleSample | None = None  # type: ignore[override]
             ) -> VehicleSample | None:
+        v = self._made.get(vid)  # the listeners ask for the same vehicles again and again
+        if v is not None:
+            return v
         return self[vid] if vid in self._obs else default
 
     def __contains__(self, vid: object) -> bool:
@@ -226,22 +233,23 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             break
         obs = world.observe_all(present, False)
         for vid, o in obs.items():
+            lane = o.lane_id
             tr = tracks.get(vid)
-            if tr is None or tr.path is None or tr.path.offset_of(o.lane_id) is None:
+            if tr is None or tr.offsets is None or lane not in tr.offsets:
                 try:
-                    path = build_path(world, o.lane_id, world.route_ahead(vid))
-                    if o.lane_id.startswith(":") and vid in approach:
+                    path = build_path(world, lane, world.route_ahead(vid))
+                    if lane.startswith(":") and vid in approach:
                         # rebuilt inside a junction: its approach lane names the link it takes
                         path = lane_path(world, (approach[vid], *path.lanes))
-                    tracks[vid] = _Track(path, links.passages(path))
+                    tr = tracks[vid] = _Track(path, links.passages(path))
                 except PathError:
                     if vid in games:
                         raise  # a game vehicle must be able to follow its route
-                    tracks[vid] = _Track(None)  # SUMO drives it; it cannot be a partner now
-                passages[vid] = tracks[vid].passages
-                paths[vid] = tracks[vid].path
-            if not o.lane_id.startswith(":"):
-                approach[vid] = o.lane_id
+                    tr = tracks[vid] = _Track(None)  # SUMO drives it: not a partner now
+                passages[vid] = tr.passages
+                paths[vid] = tr.path
+            if not lane.startswith(":"):
+                approach[vid] = lane
         if clock:
             t1 = clock()
             ns["read"] += t1 - t0
@@ -355,10 +363,10 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
     wanted: set[str] = set()
     for vid, o in obs.items():
         tr = tracks[vid]
-        path = tr.path
-        if path is None:
+        offsets = tr.offsets
+        if offsets is None:
             continue
-        off = path.offset_of(o.lane_id)
+        off = offsets.get(o.lane_id)
         if off is None:
             raise PathError(f"vehicle {vid!r} is on lane {o.lane_id!r}, off its path")
         s = off + o.lane_pos_m - o.length_m / 2

@@ -165,6 +165,34 @@ def _binary(name: str) -> str:
     return name
 
 
+class _HotCalls(NamedTuple):
+    """The calls the loop makes for every vehicle or game vehicle each step: libsumo's compiled
+    functions themselves where the module has them (its Python wrappers are about half of a
+    read's cost: docs/performance.md), else the API's own (TraCI); the same calls either way."""
+
+    lane: Callable[[str], str]
+    lane_position: Callable[[str], float]
+    speed: Callable[[str], float]
+    position: Callable[[str], tuple[float, float]]
+    angle: Callable[[str], float]
+    leader: Callable[[str, float], tuple[str, float] | None]
+    allowed_speed: Callable[[str], float]
+    set_speed: Callable[[str, float], None]
+    links: Callable[[str], Sequence[tuple]]
+
+    @classmethod
+    def of(cls, api: object) -> "_HotCalls":
+        raw = getattr(api, "_libsumo", None)
+        v, ln = api.vehicle, api.lane  # type: ignore[attr-defined]
+        if raw is None or not hasattr(raw, "vehicle_getLanePosition"):
+            return cls(v.getLaneID, v.getLanePosition, v.getSpeed, v.getPosition, v.getAngle,
+                       v.getLeader, v.getAllowedSpeed, v.setSpeed, ln.getLinks)
+        position = raw.vehicle_getPosition
+        return cls(raw.vehicle_getLaneID, raw.vehicle_getLanePosition, raw.vehicle_getSpeed,
+                   lambda vid: position(vid, False), raw.vehicle_getAngle, raw.vehicle_getLeader,
+                   raw.vehicle_getAllowedSpeed, raw.vehicle_setSpeed, raw.lane_getLinks)
+
+
 class SumoWorld:
     """A running SUMO simulation (one per process): libsumo by default; through TraCI, SUMO's
     socket protocol, with ``traci`` (the ``sumo`` binary) or ``gui`` (``sumo-gui``). The calls
@@ -228,10 +256,15 @@ class SumoWorld:
         self._keeps: dict[str, bool] = {}
         self._copies: set[str] = set()
         self._poses: dict[str, tuple[float, float, float]] = {}  # this step's, read on demand
+        self._calls = _HotCalls.of(api)
+        self._link_lights: dict[tuple[str, str], tuple[str, int] | None] | None = None
+        self._controlled: dict[str, dict[str, tuple[str, int]]] = {}
+        self._light_states: dict[str, str] = {}  # this step's, read on demand
 
     # --- time -------------------------------------------------------------------------------
     def step(self) -> None:
         self._poses.clear()
+        self._light_states.clear()
         self._ls.simulationStep()
 
     def time_s(self) -> float:
@@ -315,10 +348,10 @@ class SumoWorld:
         (read once a step: the scene and the listeners ask for the same vehicles)."""
         got = self._poses.get(vehicle_id)
         if got is None:
-            v = self._ls.vehicle
+            c = self._calls
             length = self._type(vehicle_id)[0]
-            x, y = v.getPosition(vehicle_id)
-            a = math.radians(v.getAngle(vehicle_id))
+            x, y = c.position(vehicle_id)
+            a = math.radians(c.angle(vehicle_id))
             hx, hy = math.sin(a), math.cos(a)
             half = length / 2
             got = self._poses[vehicle_id] = (x - half * hx, y - half * hy, math.atan2(hy, hx))
@@ -335,7 +368,17 @@ class SumoWorld:
         Direct reads, not subscriptions: they measured no faster here, and a subscribed vehicle
         that someone else removes makes libsumo's next step raise.
         """
-        return {vid: self.observe(vid, poses) for vid in vehicle_ids}
+        if poses:
+            return {vid: self.observe(vid) for vid in vehicle_ids}
+        c = self._calls
+        lane, place, speed = c.lane, c.lane_position, c.speed
+        types, nan = self._vehicle_types, math.nan
+        out = {}
+        for vid in vehicle_ids:
+            t = types.get(vid) or self._type(vid)
+            out[vid] = VehicleObservation(vid, lane(vid), place(vid), speed(vid), nan, nan, nan,
+                                          nan, t[0], t[1])
+        return out
 
     def keeps_right_of_way(self, vehicle_id: str) -> bool:
         """Whether SUMO's junction model makes the vehicle give way by the rules (its vType does
@@ -351,7 +394,7 @@ class SumoWorld:
 
     def leader(self, vehicle_id: str, range_m: float) -> tuple[str, float] | None:
         """The vehicle ahead within ``range_m`` and the gap to its rear (less the ego's minGap)."""
-        r = self._ls.vehicle.getLeader(vehicle_id, range_m)
+        r = self._calls.leader(vehicle_id, range_m)
         return (r[0], r[1]) if r and r[0] else None
 
     def speeds(self) -> dict[str, float]:
@@ -388,10 +431,10 @@ class SumoWorld:
 
     def allowed_speed(self, vehicle_id: str) -> float:
         """The vehicle's lane's speed limit times its speed factor [m/s] (SUMO's desired speed)."""
-        return self._ls.vehicle.getAllowedSpeed(vehicle_id)
+        return self._calls.allowed_speed(vehicle_id)
 
     def set_speed(self, vehicle_id: str, speed_mps: float) -> None:
-        self._ls.vehicle.setSpeed(vehicle_id, speed_mps)
+        self._calls.set_speed(vehicle_id, speed_mps)
 
     def collisions(self) -> list[tuple[str, str, str]]:
         """(collider, victim, type) of the collisions SUMO detected in the last step."""
@@ -437,8 +480,49 @@ class SumoWorld:
         return self._lane(from_lane)[4].get(to_lane, (False, False))
 
     def link_states(self, from_lane: str) -> dict[str, str]:
-        """The current state of each link leaving a lane (to lane -> SUMO's state letter)."""
-        return {link[0]: link[5] for link in self._ls.lane.getLinks(from_lane)}
+        """The current state of each signalised link leaving a lane (to lane -> SUMO's state
+        letter; links no light controls may be left out).
+
+        Read from each light's state string (once a step a light) at the link's index: the
+        letter SUMO gives the link itself (``lane.getLinks``; checked equal at every step of
+        300 s on the eight signalised RESCO networks), for a fraction of the cost; a lane with a
+        signalised link no light lists is read link by link."""
+        controlled = self._controlled.get(from_lane)
+        if controlled is None:
+            controlled = self._controlled[from_lane] = self._lights_of(from_lane)
+        if not controlled:
+            return {link[0]: link[5] for link in self._calls.links(from_lane)}
+        states = self._light_states
+        out = {}
+        for to_lane, (tls, index) in controlled.items():
+            state = states.get(tls)
+            if state is None:
+                state = states[tls] = self._ls.trafficlight.getRedYellowGreenState(tls)
+            out[to_lane] = state[index]
+        return out
+
+    def _lights_of(self, from_lane: str) -> dict[str, tuple[str, int]]:
+        """Each signalised link leaving a lane -> (its light, its index there); empty if one of
+        them is not in a light's controlled links (then the lane is read link by link)."""
+        if self._link_lights is None:
+            tl = self._ls.trafficlight
+            lights: dict[tuple[str, str], tuple[str, int] | None] = {}
+            for tls in tl.getIDList():
+                for index, group in enumerate(tl.getControlledLinks(tls)):
+                    for link in group:
+                        pair = (link[0], link[1])
+                        # a pair at two places is not one letter: read such lanes link by link
+                        lights[pair] = None if lights.get(pair, (tls, index)) != (tls, index) \
+                            else (tls, index)
+            self._link_lights = lights
+        out = {}
+        for to_lane, (_, signalised) in self._lane(from_lane)[4].items():
+            if signalised:
+                where = self._link_lights.get((from_lane, to_lane))
+                if where is None:
+                    return {}
+                out[to_lane] = where
+        return out
 
     def edge_lanes(self, edge_id: str) -> Sequence[str]:
         got = self._edge_lanes.get(edge_id)

@@ -92,6 +92,36 @@ def test_game_vehicles_stop_for_red_lights(nets):
     assert watch.entries > 20 and watch.on_red == 0
 
 
+def test_signal_states_from_the_lights_are_the_links_own(nets):
+    """The loop reads a signalised link's state from its light's state string (once a step a
+    light); at every step of 300 s on cologne1 it is the letter SUMO gives the link itself
+    (``lane.getLinks``), for every signalised link, while the lights switch."""
+    sumo_binary_env()
+    world = SumoWorld(nets["cologne1"], ["--no-warnings", "true"])
+    import libsumo  # the check reads SUMO's own link states beside the world's
+
+    try:
+        lanes = sorted({ln for ln in libsumo.lane.getIDList() if not ln.startswith(":")})
+        signalised = {ln: [to for to, (_, sig) in [(to, world.link_info(ln, to))
+                                                    for to, _ in world.lane_links(ln)] if sig]
+                      for ln in lanes}
+        signalised = {ln: tos for ln, tos in signalised.items() if tos}
+        seen: set[str] = set()
+        checked = 0
+        for _ in range(3000):
+            for ln, tos in signalised.items():
+                own = {link[0]: link[5] for link in libsumo.lane.getLinks(ln)}
+                ours = world.link_states(ln)
+                for to in tos:
+                    assert ours[to] == own[to], (world.time_s(), ln, to)
+                    seen.add(own[to])
+                    checked += 1
+            world.step()
+    finally:
+        world.close()
+    assert checked > 10_000 and {"G", "r"} <= seen  # the lights did switch
+
+
 def _four(tmp_path: Path) -> Path:
     arms = [("w", "W2C C2E", 93.6), ("s", "S2C C2N", 90.4), ("e", "E2C C2W", 93.6),
             ("n", "N2C C2S", 90.4)]
