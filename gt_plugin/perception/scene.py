@@ -331,19 +331,23 @@ class LinkScene:
         """For each of the two standing still: whether it is across the other's way through the
         conflict (from its own place to a vehicle length beyond the point)."""
         assert self._paths is not None
-        out: list[bool | None] = [None, None]
-        for k, (stand, by, by_s, by_d, by_len, by_w) in enumerate((
-                (other, ego.vehicle_id, ego.s_m, d_me, ego.length_m, ego.width_m),
-                (ego, other.vehicle_id, other.s_m, d_other, other.length_m, other.width_m))):
-            if stand.speed_mps >= STANDING_MPS:
-                continue
-            path = self._paths.get(by)
-            if path is None or by_s != by_s:  # no path, or not placed on it (NaN)
-                continue
-            out[k] = across_path(self._reads.pose(stand.vehicle_id), stand.length_m,
-                                 stand.width_m, path, by_s, by_s + max(by_d, 0.0) + by_len,
-                                 by_w / 2)
-        return out[0], out[1]
+        other_across = ego_across = None
+        if other.speed_mps < STANDING_MPS:
+            path = self._paths.get(ego.vehicle_id)
+            by_s = ego.s_m
+            if path is not None and by_s == by_s:  # a path, and placed on it (not NaN)
+                other_across = across_path(self._reads.pose(other.vehicle_id), other.length_m,
+                                           other.width_m, path, by_s,
+                                           by_s + max(d_me, 0.0) + ego.length_m, ego.width_m / 2)
+        if ego.speed_mps < STANDING_MPS:
+            path = self._paths.get(other.vehicle_id)
+            by_s = other.s_m
+            if path is not None and by_s == by_s:
+                ego_across = across_path(self._reads.pose(ego.vehicle_id), ego.length_m,
+                                         ego.width_m, path, by_s,
+                                         by_s + max(d_other, 0.0) + other.length_m,
+                                         other.width_m / 2)
+        return other_across, ego_across
 
 
 def _on_internal_lane_of(lane_id: str, junction: str) -> bool:

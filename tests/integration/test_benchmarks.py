@@ -35,3 +35,17 @@ def test_the_traffic_scale_benchmark_prints_a_row_with_its_phases():
     assert len(rows) == 1
     split = rows[0].split("|")[6].split("/")
     assert len(split) == 7  # read, index, views, decisions, commands, listeners, SUMO's step
+
+
+def test_the_revision_benchmark_runs_both_sides_and_names_a_bad_revision():
+    r = _bench("benchmarks.revision_ab", "HEAD", "--networks", "cologne1", "--shares", "1",
+               "--duration", "20", "--reps", "1")
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| cologne1 |")]
+    assert len(rows) == 1
+    cells = rows[0].split("|")
+    assert float(cells[3]) > 0 and float(cells[4]) > 0  # both sides stepped
+    assert len(cells[6].split("/")) == len(cells[7].split("/")) == 7  # both sides' phases
+    bad = _bench("benchmarks.revision_ab", "no-such-revision", "--duration", "5")
+    assert bad.returncode != 0 and "no-such-revision" in bad.stderr
+    assert "Traceback" not in bad.stderr
