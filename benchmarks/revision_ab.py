@@ -25,25 +25,12 @@ import subprocess
 import sys
 import tarfile
 import tempfile
-import time
 from pathlib import Path
-from types import ModuleType
-from typing import NamedTuple
+
+from benchmarks.traffic_scale import Package, package, plugin
 
 ROOT = Path(__file__).resolve().parents[1]
-ARGS = ["--collision.check-junctions", "true", "--seed", "0", "--no-warnings", "true"]
 REF = "gt_plugin_ref"
-
-
-class Package(NamedTuple):
-    """The modules of one ``gt_plugin`` a run needs."""
-
-    loop: ModuleType
-    world: ModuleType
-    outputs: ModuleType
-    trace: ModuleType
-    specs: ModuleType
-    params: ModuleType
 
 
 def extract(rev: str, dest: Path) -> None:
@@ -71,33 +58,10 @@ def extract(rev: str, dest: Path) -> None:
 
 def load(name: str) -> Package:
     """The package ``name``'s modules, its kernels compiled and warmed."""
-    def m(sub: str) -> ModuleType:
-        return importlib.import_module(f"{name}.{sub}")
-
-    pkg = Package(m("sumo.loop"), m("sumo.world"), m("outputs"), m("measure.trace"), m("specs"),
-                  m("paramsets"))
-    m("game").warm_up(pkg.params.load_params("full-scale").base)
-    m("geometry.kernels").warm_up_geometry()
+    pkg = package(name)
+    importlib.import_module(f"{name}.game").warm_up(pkg.params.load_params("full-scale").base)
+    importlib.import_module(f"{name}.geometry.kernels").warm_up_geometry()
     return pkg
-
-
-def run(pkg: Package, cfg: str, duration_s: float, share: float, policy: str
-        ) -> tuple[float, dict[str, int]]:
-    """One plugin run (as ``benchmarks.traffic_scale.plugin``): stepping time [s], phases [ns]."""
-    w = pkg.world.SumoWorld(cfg, ARGS)
-    try:
-        end = w.time_s() + duration_s
-        outputs = pkg.outputs.RunOutputs(cfg, None, None,
-                                         dict.fromkeys(pkg.trace.RUN_PROVENANCE, ""))
-        phases = pkg.loop.PhaseTimes()
-        options = pkg.loop.LoopOptions(scale=1.0, params=pkg.params.load_params("full-scale"),
-                                       end_s=end, policy=policy,
-                                       assign=pkg.specs.ShareAssignment(0, share))
-        t0 = time.perf_counter()
-        pkg.loop.run_loop(w, options, outputs.listeners, phases=phases)
-        return time.perf_counter() - t0, phases.ns
-    finally:
-        w.close()
 
 
 def phases_s(runs: list[dict[str, int]]) -> str:
@@ -137,9 +101,9 @@ def main() -> int:
                 phases: dict[str, list[dict[str, int]]] = {"ref": [], "this": []}
                 for k in range(args.reps):
                     for side in (("ref", "this") if k % 2 == 0 else ("this", "ref")):
-                        t, ph = run(sides[side], cfg, args.duration, share, args.policy)
+                        t, ph, _ = plugin(cfg, args.duration, share, args.policy, sides[side])
                         times[side].append(t)
-                        phases[side].append(ph)
+                        phases[side].append(ph.ns)
                 ratios = sorted(b / a for a, b in zip(times["ref"], times["this"]))
                 print(f"| {name} | {share:g} | {statistics.median(times['ref']):.3f} | "
                       f"{statistics.median(times['this']):.3f} | "

@@ -17,18 +17,18 @@ step (median, p95, max). Wall times vary by about +/-20% on a shared 2-core mach
 from __future__ import annotations
 
 import argparse
+import importlib
 import time
+from types import ModuleType
+from typing import NamedTuple
 
 import numpy as np
 
 from gt_plugin.game import warm_up
 from gt_plugin.geometry.kernels import warm_up_geometry
 from gt_plugin.measure.listener import StepSnapshot
-from gt_plugin.measure.trace import RUN_PROVENANCE
-from gt_plugin.outputs import RunOutputs
 from gt_plugin.paramsets import load_params
-from gt_plugin.specs import ShareAssignment
-from gt_plugin.sumo.loop import LoopOptions, PhaseTimes, run_loop
+from gt_plugin.sumo.loop import PhaseTimes
 from gt_plugin.sumo.networks import default_dest, fetch_resco
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 
@@ -62,19 +62,45 @@ def bare(cfg: str, duration: float) -> float:
         w.close()
 
 
-def plugin(cfg: str, duration: float, share: float, policy: str
+class Package(NamedTuple):
+    """The modules of one ``gt_plugin`` a plugin run needs (``benchmarks.revision_ab`` runs
+    another revision's beside this one)."""
+
+    loop: ModuleType
+    world: ModuleType
+    outputs: ModuleType
+    trace: ModuleType
+    specs: ModuleType
+    params: ModuleType
+
+
+def package(name: str = "gt_plugin") -> Package:
+    """The package ``name``'s modules (imported on first use)."""
+    def m(sub: str) -> ModuleType:
+        return importlib.import_module(f"{name}.{sub}")
+
+    return Package(m("sumo.loop"), m("sumo.world"), m("outputs"), m("measure.trace"),
+                   m("specs"), m("paramsets"))
+
+
+def plugin(cfg: str, duration: float, share: float, policy: str, pkg: Package | None = None
            ) -> tuple[float, PhaseTimes, DecisionTimes]:
-    """``gt_plugin.run``'s loop over the span: its stepping time [s], phases, decision times."""
-    phases, times = PhaseTimes(), DecisionTimes()
-    w = SumoWorld(cfg, ARGS)
+    """``gt_plugin.run``'s loop over the span (of ``pkg``, else this tree's): its stepping time
+    [s], phases, decision times."""
+    pkg = pkg or package()
+    times = DecisionTimes()
+    phases = pkg.loop.PhaseTimes()
+    w = pkg.world.SumoWorld(cfg, ARGS)
     try:
         end = w.time_s() + duration
         # what the run command always keeps (no file: the provenance columns stay empty)
-        outputs = RunOutputs(cfg, None, None, dict.fromkeys(RUN_PROVENANCE, ""))
+        outputs = pkg.outputs.RunOutputs(cfg, None, None,
+                                         dict.fromkeys(pkg.trace.RUN_PROVENANCE, ""))
+        options = pkg.loop.LoopOptions(scale=1.0, params=pkg.params.load_params("full-scale"),
+                                       end_s=end, policy=policy,
+                                       assign=pkg.specs.ShareAssignment(0, share))
         t0 = time.perf_counter()
-        run_loop(w, LoopOptions(scale=1.0, params=load_params("full-scale"), end_s=end,
-                                policy=policy, assign=ShareAssignment(0, share)),
-                 [*outputs.listeners, times], phases=phases)
+        pkg.loop.run_loop(w, options, [*outputs.listeners, times], phases=phases)
         return time.perf_counter() - t0, phases, times
     finally:
         w.close()
