@@ -61,6 +61,19 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   (``note = "give way"``). A driver told to ignore its foes (``jmIgnoreFoeProb``) keeps no rule:
   it stays a player of the game, as the paper's obstacles are.
 
+**A light's right of way among game vehicles.** Where two game vehicles of this policy meet at a
+light, one on a green with priority (``G``) and the other on a permissive green (``g``, a turn
+across the oncoming stream), the light has settled who goes (:func:`signal_priority`): the one on
+``g`` gives way as to one of the world's drivers (:class:`GiveWay`, inside the junction too), and
+the one on ``G`` counts on that while the other, not yet in the junction, can still stop
+comfortably where its give-way stops it (it is no partner and its filter does not guard it);
+the one on ``g`` always guards (its filter never counts on the other deferring), so one filter
+still keeps them apart. Before this rule the pair played the game like any two, and the game
+gave the turner a share of the green the light gives the stream: on ingolstadt1 at 100% the
+through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs/traffic.md).
+At an unsignalised junction the game still settles major against minor (SUMO's priorities
+applied the same way among game vehicles were tried: docs/traffic.md, "tried").
+
 **Safety filter** (:mod:`gt_plugin.control.safety`), last, at the control rate: the command is
 kept only if the ego can still stop before every conflict zone, or clears it before the other
 could possibly enter, under the uncertainty bounds; otherwise the nearest safe command replaces it
@@ -215,6 +228,45 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     return wait >= -WAIT_SLACK_M and wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e)
 
 
+def signal_priority(e: Encounter, policy_name: str) -> bool | None:
+    """Between two game vehicles of one policy at a light: True where the ego's link is green
+    with priority (``G``) and the other's green without (``g``, a permissive turn), False the
+    other way round, None where the light leaves it open (both ``G``, both ``g``, no light, one
+    of the world's drivers, a vehicle of another policy).
+
+    A light's permissive green gives right of way to the streams it conflicts with by law; the
+    game then has nothing to settle, and both vehicles read the same two states."""
+    if not (e.other_is_game and e.other_policy == policy_name):
+        return None
+    pair = (e.ego_signal, e.other_signal)
+    if pair == ("G", "g"):
+        return True
+    if pair == ("g", "G"):
+        return False
+    return None
+
+
+def _front_to_stop_m(view: EgoView, e: Encounter) -> float:
+    """The room a game vehicle that gives way (:class:`GiveWay`) keeps before the ego's way, seen
+    from the ego: the other's centre to the point less both half footprints, its half length
+    and half a metre, as its own rule computes it [m]."""
+    return e.other_distance_m - (e.other_length_m + view.width_m) / 2 \
+        - e.other_length_m / 2 - 0.5
+
+
+def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
+    """One that will give way to the ego: a driver of the world by the world's rules
+    (:func:`world_yields`), or a game vehicle of this policy on a permissive green against the
+    ego's green (:func:`signal_priority`) that can still stop comfortably where its own
+    :class:`GiveWay` stops it, before the ego's way (half a metre to spare)."""
+    if not e.other_is_game:
+        return world_yields(view, e)
+    if e.other_inside or signal_priority(e, policy_name) is not True:
+        return False
+    stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
+    return _front_to_stop_m(view, e) > stop + 0.5
+
+
 def _front_to_wait_m(e: Encounter) -> float:
     """The other's front to its link's internal junction [m] (NaN: its link has none)."""
     return e.other_wait_m - e.other_length_m / 2
@@ -245,14 +297,16 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
 
 @dataclass(frozen=True)
 class WorldYields:
-    """A world driver that will give way to the ego (:func:`world_yields`) is no partner."""
+    """One that will give way to the ego (:func:`yields_to_me`: a driver of the world by its
+    rules, a game vehicle on a permissive green by the light's) is no partner."""
 
+    policy_name: str = "safe"
     name: str = "the world yields"
     acts_alone: ClassVar[bool] = False
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         for c in draft.candidates:
-            if c.status == PARTNER and world_yields(view, c.seen):
+            if c.status == PARTNER and yields_to_me(view, c.seen, self.policy_name):
                 c.status = WORLD_YIELDS
 
 
@@ -455,10 +509,13 @@ def _stop_within(view: EgoView, front_m: float) -> float | None:
 @dataclass(frozen=True)
 class GiveWay:
     """A world driver with right of way (its link major and the ego's minor, or inside the
-    junction while the ego is not) will not stop for the ego: while it would reach the conflict
-    before the ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict
-    if it still can (``note = "give way"``)."""
+    junction while the ego is not), or a game vehicle of this policy whose green has priority
+    over the ego's permissive one (:func:`signal_priority`; inside the junction too), will not
+    stop for the ego: while it would reach the conflict before the ego could have cleared it
+    (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
+    (``note = "give way"``)."""
 
+    policy_name: str = "safe"
     name: str = "give way"
     acts_alone: ClassVar[bool] = False
 
@@ -466,23 +523,30 @@ class GiveWay:
         cap = math.inf
         a_max = min(view.max_accel_mps2, 10.0 * view.scale)
         for e in view.encounters:
-            if not (e.known and e.other_keeps_rules) or cleared(view, e):
+            if not e.known or cleared(view, e):
+                continue
+            # a game vehicle on a permissive green gives way to one on a green, inside the
+            # junction too (a left turner waits inside for a gap in the oncoming stream)
+            by_light = signal_priority(e, self.policy_name) is False
+            if not (e.other_keeps_rules or by_light):
                 continue
             if merged_gap_m(view, e) is not None:
                 continue  # past the merge already: the ego follows it (the filter)
-            entry = e.ego_entry_m - view.length_m / 2 if e.ego_entry_m is not None else -1.0
-            if entry > 0 and waits_in_the_way(view, e):
-                # SUMO's drivers wait inside only for their foes, the ego perhaps: it cannot pass
-                # one there, and on its foe lane would keep it waiting; at its stop line it
-                # drops its request
-                stop = _stop_within(view, entry)
-                if stop is not None:
-                    cap = min(cap, stop)
-                continue
-            if e.ego_inside:
-                continue
-            if not ((e.other_major and not e.ego_major) or (e.other_inside and not e.ego_inside)):
-                continue
+            if not by_light:
+                entry = e.ego_entry_m - view.length_m / 2 if e.ego_entry_m is not None else -1.0
+                if entry > 0 and waits_in_the_way(view, e):
+                    # SUMO's drivers wait inside only for their foes, the ego perhaps: it cannot
+                    # pass one there, and on its foe lane would keep it waiting; at its stop
+                    # line it drops its request
+                    stop = _stop_within(view, entry)
+                    if stop is not None:
+                        cap = min(cap, stop)
+                    continue
+                if e.ego_inside:
+                    continue
+                if not ((e.other_major and not e.ego_major)
+                        or (e.other_inside and not e.ego_inside)):
+                    continue
             clear_me = (view.length_m + e.other_width_m) / 2
             clear_other = (e.other_length_m + view.width_m) / 2
             t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
@@ -590,7 +654,8 @@ class SafetyFilter:
                 continue
             if zone_cleared(view, e):
                 continue
-            if e.other_id not in static and (world_yields(view, e) or signal_separates(e)
+            if e.other_id not in static and (yields_to_me(view, e, self.policy_name)
+                                             or signal_separates(e)
                                              or self._defers_to_me(view, e, a_max, b_max)):
                 continue
             guard.append(e)
@@ -624,6 +689,8 @@ class SafetyFilter:
         the nearer of the two (module docstring)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False  # no such filter, or it cannot see the ego
+        if signal_priority(e, self.policy_name) is False:
+            return False  # the light gives the other right of way: the ego guards, not it
         mine, theirs = self.role, e.other_role
         if {mine, theirs} == {"leader", "follower"}:
             return mine == "leader"
@@ -652,8 +719,9 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     rules = paper_rules(controller, options)
     params = controller.params
     assert params is not None  # paper_rules checked it
-    _insert(rules, SelectPartners, WorldYields(), FollowMerged(), PredictReports(),
+    _insert(rules, SelectPartners, WorldYields(name), FollowMerged(), PredictReports(),
             InflateSafety(params))
     _insert(rules, WithinReach, BreakDeadlocks(options.liveness))
-    rules += [KeepClear(), GiveWay(), SafetyFilter(params, controller.role, name, options.safety)]
+    rules += [KeepClear(), GiveWay(name),
+              SafetyFilter(params, controller.role, name, options.safety)]
     return rules
