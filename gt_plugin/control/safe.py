@@ -103,6 +103,10 @@ alone from what it observes; the waits they can create, and what resolves each:
   drop their wait for it. The waits between the two kinds are then SUMO's own relation, resolved
   where SUMO resolves it for its own drivers (its priorities, its blockage timeouts); the game
   adds none toward a driver that keeps the rules (a driver that will give way is no partner).
+- *game vehicle for game vehicle at a light* (``G`` against ``g``): the turner waits for the one
+  on ``G``, never the other way while the turner is outside and can still stop, and its give-way
+  takes any gap before a vehicle on ``G`` that stands; a turner inside is a partner, settled as
+  any two game vehicles.
 - *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
   (keep clear), as SUMO's drivers do not, so none stands inside one waiting for a queue beyond it.
 
@@ -123,8 +127,8 @@ from typing import ClassVar
 from gt_plugin.control.controllers import Controller
 from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
 from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
-                                      Rule, SelectPartners, WithinReach, follow_accel,
-                                      paper_rules)
+                                      PlayGame, Rule, SelectPartners, WithinReach,
+                                      follow_accel, paper_rules)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
                                       standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
@@ -134,7 +138,7 @@ from gt_plugin.game import GameParams
 __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "waits_in_the_way",
            "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
-           "WORLD_YIELDS", "STANDING"]
+           "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
@@ -179,6 +183,35 @@ class FollowMerged:
         for c in draft.candidates:
             if c.status == PARTNER and merged_gap_m(view, c.seen) is not None:
                 c.status = MERGED_AHEAD
+
+
+@dataclass(frozen=True)
+class CruiseAtDesired:
+    """With nothing to meet ahead (no encounter at all, no partner, nothing held) and a desired
+    speed the world gives (``EgoView.v_desired_mps``: SUMO's lane limit times the car's speed
+    factor), the ego tracks it as SUMO's car-following does: the acceleration that reaches it in
+    one step, within the car's own accel and decel (``note`` unchanged: the paper's free driving,
+    only exact).
+
+    Why: the game's answer for a car alone holds one of its few actions over the whole horizon,
+    so it stops accelerating well short of the desired speed (full scale, SUMO's default car:
+    0 from 13.0 of 13.9 m/s, 0.65 m/s^2 from 12): every game car cruised up to 7% slower than
+    the same car driven by SUMO (arterial4x4 at 100%: 44 of SUMO's 60 arrivals over three seeds,
+    57 with this rule; ``docs/traffic.md``). With any encounter in view the game's answer stays
+    (tracking there too brought cars into junctions faster and knotted more of them: 166 cars
+    stalled against 116 on seven networks). Where the desired speed is the controller's own (the
+    paper's cases: ``v_desired_mps`` None) nothing changes."""
+
+    dt_s: float
+    name: str = "cruise at the desired speed"
+    acts_alone: ClassVar[bool] = True
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        v_des = view.v_desired_mps
+        if v_des is None or draft.played or draft.held or view.encounters:
+            return
+        a = (v_des - view.speed_mps) / self.dt_s
+        draft.accel_mps2 = min(max(a, -view.max_decel_mps2), view.max_accel_mps2)
 
 
 @dataclass(frozen=True)
@@ -722,6 +755,7 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     _insert(rules, SelectPartners, WorldYields(name), FollowMerged(), PredictReports(),
             InflateSafety(params))
     _insert(rules, WithinReach, BreakDeadlocks(options.liveness))
+    _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
     rules += [KeepClear(), GiveWay(name),
               SafetyFilter(params, controller.role, name, options.safety)]
     return rules

@@ -265,5 +265,31 @@ def test_the_safe_policy_adds_its_rules_around_the_papers():
     assert [n for n in names if n in paper] == paper  # the paper's, in their order
     assert names == ["select partners", "the world yields", "follow merged", "predict reports",
                      "inflate safety",
-                     "within reach", "break deadlocks", "play the game", "hold", "limits",
+                     "within reach", "break deadlocks", "play the game",
+                     "cruise at the desired speed", "hold", "limits",
                      "follow diverging", "keep clear", "give way", "safety filter"]
+
+
+def test_driving_alone_the_safe_car_tracks_the_worlds_desired_speed_within_its_limits():
+    from gt_plugin.control.safe import CruiseAtDesired
+
+    rule = CruiseAtDesired(0.1)
+    # (speed, desired, expected): the step that reaches it, else the accel (10) or decel (8)
+    cases = ((13.0, 13.9, 9.0), (13.8, 13.9, 1.0), (0.0, 13.9, 10.0), (15.0, 13.9, -8.0),
+             (13.9, 13.9, 0.0))
+    for speed, v_des, expected in cases:
+        view = EgoView("a", speed, L, W, 1.0, 10.0, 8.0, (), time_s=0.0, v_desired_mps=v_des)
+        d = _draft(0.65)
+        rule.apply(view, d)
+        assert d.accel_mps2 == pytest.approx(expected), (speed, v_des)
+        assert d.note == ""
+    # the controller's own desired speed (the paper's cases), a game played, a held car: the
+    # game's answer stays
+    for view_kw, draft_kw in (({}, {}), ({"v_desired_mps": 13.9}, {"played": ("b",)}),
+                              ({"v_desired_mps": 13.9}, {"held": True})):
+        view = EgoView("a", 5.0, L, W, 1.0, 10.0, 8.0, (), time_s=0.0, **view_kw)
+        d = _draft(0.65)
+        for k, v in draft_kw.items():
+            setattr(d, k, v)
+        rule.apply(view, d)
+        assert d.accel_mps2 == 0.65, (view_kw, draft_kw)
