@@ -29,6 +29,10 @@ symmetric Nash arrival (case 1A), two followers (3B), four cars arriving togethe
    member has cleared its conflict point, without a new wait. A higher member that has not moved
    for another ``wait_s`` while the ego yielded to it is held up by something the ego cannot see
    (a vehicle in its way, a full exit): the ego stops waiting for it and goes as the highest.
+   One that goes but still stands takes into its group every partner it has stood with for
+   ``wait_s`` (below it, the partner stands by the rule; above it, the ego yields to it), so
+   several members, each going with a group of its own, no longer stand for partners none of
+   their groups holds.
 
 A vehicle that moves off ends its standstill and its group; one that never stood still in a
 deadlock plays the paper's game throughout.
@@ -486,7 +490,12 @@ class BreakDeadlocks:
             # it goes in turn: its group lasts until it has cleared them all
             if all(_gone(view, by_id.get(i)) for i in mem.group):
                 mem.reset()
-            return
+                return
+            if not still:
+                return
+            # it goes but still stands: partners it stands with for wait_s join the group (a
+            # knot of members each going with its own group, each standing for partners that
+            # joined none, stood for minutes: docs/traffic.md)
         if not still:
             if view.speed_mps >= REST_SPEED_MPS or not mem.group:
                 mem.reset()

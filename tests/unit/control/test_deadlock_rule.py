@@ -195,3 +195,32 @@ def test_a_group_outlasts_a_step_without_any_encounter_while_the_ego_stands():
     _form(r, _enc("b", other_inside=True), vid="a")
     _step(r, 1.1, 0.0, vid="a")  # nothing seen this step
     assert set(r.memory.group) == {"b"}
+
+
+def test_a_member_that_goes_but_still_stands_takes_new_standing_partners_into_its_group():
+    """A knot inside a junction (docs/traffic.md): each car went by "priority" with its own
+    group, and stood for partners that joined no group. While it goes but still stands, a
+    partner it has stood with for wait_s joins: below it, the partner stands by the rule; above
+    it, the ego yields to it, as any member does."""
+    r = _rule()
+    d = _form(r, _enc("b"), vid="c")  # "b" is higher: "c" yields from t = 1
+    r = _rule()
+    d = _form(r, _enc("d"), vid="c")
+    assert d.note == "priority" and r.memory.going and set(r.memory.group) == {"d"}
+    # a new partner "e" (below "c") stands with it: after wait_s it joins and stands by the rule
+    d = _step(r, 1.1, 0.0, _enc("d"), _enc("e"), vid="c")
+    assert set(r.memory.group) == {"d"}  # not yet wait_s together
+    d = _step(r, 2.1, 0.0, _enc("d"), _enc("e"), vid="c")
+    assert set(r.memory.group) == {"d", "e"}
+    assert d.note == "priority" and [c.status for c in d.candidates] == [STANDING, STANDING]
+    # a new partner "b" (above "c") stands with it: after wait_s the ego yields to it
+    _step(r, 2.2, 0.0, _enc("d"), _enc("e"), _enc("b"), vid="c")
+    d = _step(r, 3.2, 0.0, _enc("d"), _enc("e"), _enc("b"), vid="c")
+    assert set(r.memory.group) == {"b", "d", "e"}
+    assert d.held and d.note == "yield"
+    # moving, it takes no one in: its group lasts until it has cleared them
+    r = _rule()
+    _form(r, _enc("d"), vid="c")
+    _step(r, 1.1, 2.0, _enc("d"), _enc("e"), vid="c")
+    _step(r, 2.2, 2.0, _enc("d"), _enc("e"), vid="c")
+    assert set(r.memory.group) == {"d"}
