@@ -272,7 +272,9 @@ def signal_priority(e: Encounter, policy_name: str) -> bool | None:
     of the world's drivers, a vehicle of another policy).
 
     A light's permissive green gives right of way to the streams it conflicts with by law; the
-    game then has nothing to settle, and both vehicles read the same two states."""
+    game then has nothing to settle. Both vehicles read the two states of the same step (SUMO's
+    loop: one snapshot) for the meeting each finds nearest; where two junctions lie in a row the
+    two may read different meetings (docs/robustness.md, where the guarantee ends)."""
     if not (e.other_is_game and e.other_policy == policy_name):
         return None
     pair = (e.ego_signal, e.other_signal)
@@ -295,11 +297,12 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """One that will give way to the ego: a driver of the world by the world's rules
     (:func:`world_yields`), or a game vehicle of this policy on a permissive green against the
     ego's green (:func:`signal_priority`) that can still stop comfortably where its own
-    :class:`GiveWay` stops it, before the ego's way (half a metre to spare)."""
+    :class:`GiveWay` stops it, before the ego's way (half a metre to spare), and sees the ego
+    (``ego_seen``: SUMO's loop shows each vehicle only every lane's front approacher)."""
     if not e.other_is_game:
         return world_yields(view, e)
-    if e.other_inside or signal_priority(e, policy_name) is not True:
-        return False
+    if not e.ego_seen or e.other_inside or signal_priority(e, policy_name) is not True:
+        return False  # one that cannot see the ego gives it no way (it guards nothing)
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     return _front_to_stop_m(view, e) > stop + 0.5
 
@@ -492,6 +495,8 @@ class BreakDeadlocks:
                 mem.reset()
                 return
             if not still:
+                if view.speed_mps >= REST_SPEED_MPS:
+                    mem.me_still_since = math.nan  # it moved: a standstill starts anew
                 return
             # it goes but still stands: partners it stands with for wait_s join the group (a
             # knot of members each going with its own group, each standing for partners that
@@ -511,6 +516,7 @@ class BreakDeadlocks:
                 other_in = e.other_inside or standing_in_the_way(view, e)
                 me_in = e.ego_inside or in_the_others_way(view, e)
                 mem.group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
+                mem.yield_since = math.nan  # a new member: a wait for it starts anew
                 mine = (not me_in, False, not bool(e.ego_major), view.vehicle_id)
                 if mem.me_key is None or mine < mem.me_key:
                     mem.me_key = mine
@@ -652,8 +658,9 @@ class SafetyFilter:
     ``note = "filter"`` where it changes the command.
 
     The vehicles it guards against are its own set, wider than the game's partners: every known
-    encounter whose zone is not cleared (out of the game's reach included), but for a world
-    driver that will give way (:func:`world_yields`), a pair a red light keeps apart, and a
+    encounter whose zone is not cleared (out of the game's reach included), but for one that
+    will give way (:func:`yields_to_me`: a world driver by the world's rules, a game car on a
+    permissive green by the light's), a pair a red light keeps apart, and a
     partner that defers to the ego; deadlock members standing by the shared rule
     (:data:`STANDING`) are guarded as standing still. A vehicle merged ahead
     (:func:`merged_gap_m`) is followed instead: the command is kept only if the ego can still

@@ -285,9 +285,11 @@ def test_driving_alone_the_safe_car_tracks_the_worlds_desired_speed_within_its_l
         assert d.note == ""
     # the controller's own desired speed (the paper's cases), a game played, a held car: the
     # game's answer stays
+    ahead = (_enc("b", 30.0, 30.0, 5.0),)  # something to meet ahead, not a partner (yet)
     for view_kw, draft_kw in (({}, {}), ({"v_desired_mps": 13.9}, {"played": ("b",)}),
-                              ({"v_desired_mps": 13.9}, {"held": True})):
-        view = EgoView("a", 5.0, L, W, 1.0, 10.0, 8.0, (), time_s=0.0, **view_kw)
+                              ({"v_desired_mps": 13.9}, {"held": True}),
+                              ({"v_desired_mps": 13.9, "encounters": ahead}, {})):
+        view = EgoView("a", 5.0, L, W, 1.0, 10.0, 8.0, time_s=0.0, **view_kw)
         d = _draft(0.65)
         for k, v in draft_kw.items():
             setattr(d, k, v)
