@@ -32,7 +32,10 @@ symmetric Nash arrival (case 1A), two followers (3B), four cars arriving togethe
    One that goes but still stands takes into its group every partner it has stood with for
    ``wait_s`` (below it, the partner stands by the rule; above it, the ego yields to it), so
    several members, each going with a group of its own, no longer stand for partners none of
-   their groups holds.
+   their groups holds. Two inexactnesses found in review and kept: a going member that moved
+   and stopped again counts its standstill from when it first stood, and one that has waited
+   out a higher member once passes a higher one that joins later without a new wait (making
+   both exact gave 7 game collisions in 5 runs of the survey against 3 in 2: docs/traffic.md).
 
 A vehicle that moves off ends its standstill and its group; one that never stood still in a
 deadlock plays the paper's game throughout.
@@ -297,12 +300,11 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """One that will give way to the ego: a driver of the world by the world's rules
     (:func:`world_yields`), or a game vehicle of this policy on a permissive green against the
     ego's green (:func:`signal_priority`) that can still stop comfortably where its own
-    :class:`GiveWay` stops it, before the ego's way (half a metre to spare), and sees the ego
-    (``ego_seen``: SUMO's loop shows each vehicle only every lane's front approacher)."""
+    :class:`GiveWay` stops it, before the ego's way (half a metre to spare)."""
     if not e.other_is_game:
         return world_yields(view, e)
-    if not e.ego_seen or e.other_inside or signal_priority(e, policy_name) is not True:
-        return False  # one that cannot see the ego gives it no way (it guards nothing)
+    if e.other_inside or signal_priority(e, policy_name) is not True:
+        return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     return _front_to_stop_m(view, e) > stop + 0.5
 
@@ -495,8 +497,6 @@ class BreakDeadlocks:
                 mem.reset()
                 return
             if not still:
-                if view.speed_mps >= REST_SPEED_MPS:
-                    mem.me_still_since = math.nan  # it moved: a standstill starts anew
                 return
             # it goes but still stands: partners it stands with for wait_s join the group (a
             # knot of members each going with its own group, each standing for partners that
@@ -516,7 +516,6 @@ class BreakDeadlocks:
                 other_in = e.other_inside or standing_in_the_way(view, e)
                 me_in = e.ego_inside or in_the_others_way(view, e)
                 mem.group[i] = (not other_in, not e.other_is_game, not bool(e.other_major), i)
-                mem.yield_since = math.nan  # a new member: a wait for it starts anew
                 mine = (not me_in, False, not bool(e.ego_major), view.vehicle_id)
                 if mem.me_key is None or mine < mem.me_key:
                     mem.me_key = mine

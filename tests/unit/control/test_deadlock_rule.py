@@ -223,29 +223,3 @@ def test_a_member_that_goes_but_still_stands_takes_new_standing_partners_into_it
     _step(r, 2.2, 2.0, _enc("d"), _enc("e"), vid="c")
     assert set(r.memory.group) == {"d"}
 
-
-def test_a_member_that_joins_a_going_group_from_above_gets_its_full_wait():
-    """A member that once timed out on a higher one and went must still wait wait_s for a higher
-    one that joins later (its wait starts when it joins), not pass it at once."""
-    r = _rule()
-    inside = _enc("b", other_inside=True)
-    _form(r, inside, vid="c")  # "b" inside is higher: "c" yields from t = 1
-    assert _step(r, 2.0, 0.0, inside, vid="c").note == "priority"  # b stood wait_s: c goes
-    _step(r, 2.1, 0.0, inside, _enc("a"), vid="c")  # "a" (a lower id: above "c") stands too
-    d = _step(r, 3.1, 0.0, inside, _enc("a"), vid="c")
-    assert "a" in r.memory.group and d.held and d.note == "yield"
-    assert _step(r, 4.1 - 1e-6, 0.0, inside, _enc("a"), vid="c").note == "yield"
-    assert _step(r, 4.1, 0.0, inside, _enc("a"), vid="c").note == "priority"
-
-
-def test_a_going_member_that_moved_must_stand_wait_s_again_before_anyone_joins():
-    r = _rule()
-    _form(r, _enc("d"), vid="c")
-    _step(r, 1.1, 0.0, _enc("d"), _enc("e"), vid="c")  # "e" stands from 1.1
-    _step(r, 1.5, 2.0, _enc("d"), _enc("e"), vid="c")  # the ego moves off
-    _step(r, 2.5, 0.0, _enc("d"), _enc("e"), vid="c")  # and stands again from 2.5
-    assert set(r.memory.group) == {"d"}  # e has stood 1.4 s, the ego only 0 s
-    _step(r, 3.5 - 1e-6, 0.0, _enc("d"), _enc("e"), vid="c")
-    assert set(r.memory.group) == {"d"}
-    _step(r, 3.5, 0.0, _enc("d"), _enc("e"), vid="c")
-    assert set(r.memory.group) == {"d", "e"}

@@ -64,7 +64,7 @@ def test_the_green_counts_on_a_permissive_turner_that_can_still_stop_comfortably
     assert yields_to_me(view, _enc(20, edge + 0.01, v, "G", "g"), SAFE)
     assert not yields_to_me(view, _enc(20, edge - 0.01, v, "G", "g"), SAFE)
     for kw in ({"other_inside": True}, {"other_signal": "G"}, {"ego_signal": "g"},
-               {"other_policy": "paper"}, {"ego_seen": False}):
+               {"other_policy": "paper"}):
         e = _enc(20, edge + 5.0, v, "G", "g")._replace(**kw)
         assert not yields_to_me(view, e, SAFE), kw
     draft = _draft(0.0, _enc(20, edge + 0.01, v, "G", "g"), _enc(20, edge - 0.01, v, "G", "g"))
