@@ -300,7 +300,9 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """One that will give way to the ego: a driver of the world by the world's rules
     (:func:`world_yields`), or a game vehicle of this policy on a permissive green against the
     ego's green (:func:`signal_priority`) that can still stop comfortably where its own
-    :class:`GiveWay` stops it, before the ego's way (half a metre to spare)."""
+    :class:`GiveWay` stops it, before the ego's way (half a metre to spare). It does not ask
+    whether the turner sees the ego (``ego_seen``): where it does not, neither guards the other
+    (docs/robustness.md, where the guarantee ends)."""
     if not e.other_is_game:
         return world_yields(view, e)
     if e.other_inside or signal_priority(e, policy_name) is not True:
