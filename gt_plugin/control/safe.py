@@ -288,12 +288,11 @@ def signal_priority(e: Encounter, policy_name: str) -> bool | None:
     return None
 
 
-def _front_to_stop_m(view: EgoView, e: Encounter) -> float:
-    """The room a game vehicle that gives way (:class:`GiveWay`) keeps before the ego's way, seen
-    from the ego: the other's centre to the point less both half footprints, its half length
-    and half a metre, as its own rule computes it [m]."""
-    return e.other_distance_m - (e.other_length_m + view.width_m) / 2 \
-        - e.other_length_m / 2 - 0.5
+def _give_way_room_m(distance_m: float, length_m: float, other_width_m: float) -> float:
+    """Where :class:`GiveWay` stops a car: its centre's distance to the conflict point less the
+    clearance of the two footprints ((its length + the other's width) / 2) and its half length
+    [m]; :func:`_stop_within` keeps half a metre more."""
+    return distance_m - (length_m + other_width_m) / 2 - length_m / 2
 
 
 def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
@@ -308,7 +307,9 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     if e.other_inside or signal_priority(e, policy_name) is not True:
         return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
-    return _front_to_stop_m(view, e) > stop + 0.5
+    # the turner's own give-way room, seen from the ego, less _stop_within's half metre
+    room = _give_way_room_m(e.other_distance_m, e.other_length_m, view.width_m) - 0.5
+    return room > stop + 0.5
 
 
 def _front_to_wait_m(e: Encounter) -> float:
@@ -602,7 +603,8 @@ class GiveWay:
             t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max)
             if t_other >= t_me + HEADWAY_S:
                 continue  # a gap it accepts
-            stop = _stop_within(view, e.ego_distance_m - clear_me - view.length_m / 2)
+            stop = _stop_within(view, _give_way_room_m(e.ego_distance_m, view.length_m,
+                                                       e.other_width_m))
             if stop is not None:
                 cap = min(cap, stop)
         if cap >= draft.accel_mps2:
