@@ -285,10 +285,15 @@ class GameMemory:
 
 @dataclass(frozen=True)
 class PlayGame:
-    """Solve the game with the partners (or drive alone), the command in world units."""
+    """Solve the game with the partners (or drive alone), the command in world units.
+
+    ``cruise_follows``: a later rule sets the command of a vehicle with no encounter at all and
+    a desired speed from the world (the ``safe`` chain's ``CruiseAtDesired``), so the free-driving
+    answer it would replace is not computed (about half of such a decision's time)."""
 
     controller: Controller
     memory: GameMemory = field(default_factory=GameMemory)
+    cruise_follows: bool = False
     name: str = "play the game"
     acts_alone: ClassVar[bool] = True
 
@@ -317,6 +322,8 @@ class PlayGame:
             draft.nearest_m = nearest
         elif draft.held:
             accel = 0.0
+        elif self.cruise_follows and v_des is not None and not view.encounters:
+            return
         else:
             accel = self._free(speed, v_des)
         draft.accel_mps2 = accel * k

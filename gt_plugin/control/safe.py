@@ -774,6 +774,8 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     _insert(rules, SelectPartners, WorldYields(name), FollowMerged(), PredictReports(),
             InflateSafety(params))
     _insert(rules, WithinReach, BreakDeadlocks(options.liveness))
+    k, play = next((n, r) for n, r in enumerate(rules) if isinstance(r, PlayGame))
+    rules[k] = PlayGame(play.controller, play.memory, cruise_follows=True)  # CruiseAtDesired's
     _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
     rules += [KeepClear(), GiveWay(name),
               SafetyFilter(params, controller.role, name, options.safety)]

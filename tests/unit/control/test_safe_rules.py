@@ -295,3 +295,27 @@ def test_driving_alone_the_safe_car_tracks_the_worlds_desired_speed_within_its_l
             setattr(d, k, v)
         rule.apply(view, d)
         assert d.accel_mps2 == 0.65, (view_kw, draft_kw)
+
+
+def test_the_safe_chain_skips_the_free_answer_only_where_cruising_replaces_it():
+    """``PlayGame(cruise_follows=True)`` leaves a lone car with the world's desired speed to
+    ``CruiseAtDesired``: every such decision is the one the chain took with the free-driving
+    answer computed and then replaced, and a car with the controller's own desired speed (the
+    paper's cases) still gets the game's free answer."""
+    import dataclasses
+
+    from gt_plugin.control.policy import PlayGame, Policy
+
+    skip = make_policy("safe", NashController(P))
+    plays = [r for r in skip.rules if isinstance(r, PlayGame)]
+    assert len(plays) == 1 and plays[0].cruise_follows
+    computed = Policy("safe", tuple(dataclasses.replace(r, cruise_follows=False)
+                                    if isinstance(r, PlayGame) else r for r in skip.rules))
+    for speed in (0.0, 3.3, 12.0, 13.0, 13.9, 15.0):
+        for v_des in (13.9, 8.33, 3.0, None):
+            view = EgoView("a", speed, L, W, K, 10.0, 8.0, (), time_s=0.0,
+                           v_desired_mps=v_des)
+            assert skip.decide(view) == computed.decide(view), (speed, v_des)
+    # the paper's chain keeps computing it
+    paper = make_policy("paper", NashController(P))
+    assert not any(getattr(r, "cruise_follows", False) for r in paper.rules)
