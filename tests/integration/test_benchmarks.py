@@ -49,3 +49,12 @@ def test_the_revision_benchmark_runs_both_sides_and_names_a_bad_revision():
     bad = _bench("benchmarks.revision_ab", "no-such-revision", "--duration", "5")
     assert bad.returncode != 0 and "no-such-revision" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def test_the_chain_benchmark_prints_both_chains_and_their_ratio():
+    r = _bench("benchmarks.chain_latency", "--views", "300", "--rounds", "2")
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = {ln.split("|")[1].strip(): ln for ln in r.stdout.splitlines() if ln.startswith("| ")}
+    assert {"shipped", "computed"} <= set(rows)
+    assert all(float(rows[k].split("|")[2]) > 0 for k in ("shipped", "computed"))
+    assert "shipped / computed, medians:" in r.stdout
