@@ -288,8 +288,10 @@ class PlayGame:
     """Solve the game with the partners (or drive alone), the command in world units.
 
     ``cruise_follows``: a later rule sets the command of a vehicle with no encounter at all and
-    a desired speed from the world (the ``safe`` chain's ``CruiseAtDesired``), so the free-driving
-    answer it would replace is not computed (about half of such a decision's time)."""
+    a desired speed from the world (the ``safe`` chain's ``CruiseAtDesired``, right after this
+    rule, on exactly that condition), so the free-driving answer it would replace is not computed
+    (about half of such a decision's time). The two conditions are written twice; the test that
+    compares the chain with and without it holds them together."""
 
     controller: Controller
     memory: GameMemory = field(default_factory=GameMemory)
@@ -322,8 +324,9 @@ class PlayGame:
             draft.nearest_m = nearest
         elif draft.held:
             accel = 0.0
-        elif self.cruise_follows and v_des is not None and not view.encounters:
-            return
+        elif self.cruise_follows and not view.encounters and v_des is not None \
+                and 0.0 < v_des < math.inf:
+            return  # the next rule sets it (a desired speed it cannot use still raises below)
         else:
             accel = self._free(speed, v_des)
         draft.accel_mps2 = accel * k

@@ -54,7 +54,10 @@ def test_the_revision_benchmark_runs_both_sides_and_names_a_bad_revision():
 def test_the_chain_benchmark_prints_both_chains_and_their_ratio():
     r = _bench("benchmarks.chain_latency", "--views", "300", "--rounds", "2")
     assert r.returncode == 0, r.stderr[-2000:]
-    rows = {ln.split("|")[1].strip(): ln for ln in r.stdout.splitlines() if ln.startswith("| ")}
-    assert {"shipped", "computed"} <= set(rows)
-    assert all(float(rows[k].split("|")[2]) > 0 for k in ("shipped", "computed"))
-    assert "shipped / computed, medians:" in r.stdout
+    rows = {tuple(c.strip() for c in ln.split("|")[1:3]): ln for ln in r.stdout.splitlines()
+            if ln.startswith("| ") and not ln.startswith("| views")}
+    assert set(rows) == {(k, c) for k in ("cruising", "accelerating")
+                         for c in ("shipped", "computed")}
+    assert all(float(ln.split("|")[3]) > 0 for ln in rows.values())
+    for kind in ("cruising", "accelerating"):
+        assert f"{kind}: shipped / computed, medians:" in r.stdout

@@ -300,22 +300,32 @@ def test_driving_alone_the_safe_car_tracks_the_worlds_desired_speed_within_its_l
 def test_the_safe_chain_skips_the_free_answer_only_where_cruising_replaces_it():
     """``PlayGame(cruise_follows=True)`` leaves a lone car with the world's desired speed to
     ``CruiseAtDesired``: every such decision is the one the chain took with the free-driving
-    answer computed and then replaced, and a car with the controller's own desired speed (the
-    paper's cases) still gets the game's free answer."""
-    import dataclasses
-
+    answer computed and then replaced (two chains, each with its own memories), a car with the
+    controller's own desired speed (the paper's cases) still gets the game's free answer, and a
+    desired speed the game cannot use is refused as before."""
     from gt_plugin.control.policy import PlayGame, Policy
 
     skip = make_policy("safe", NashController(P))
     plays = [r for r in skip.rules if isinstance(r, PlayGame)]
     assert len(plays) == 1 and plays[0].cruise_follows
-    computed = Policy("safe", tuple(dataclasses.replace(r, cruise_follows=False)
-                                    if isinstance(r, PlayGame) else r for r in skip.rules))
+    fresh = make_policy("safe", NashController(P))
+    computed = Policy("safe", tuple(PlayGame(r.controller, cruise_follows=False)
+                                    if isinstance(r, PlayGame) else r for r in fresh.rules))
+    lone = [dict(), dict(diverging_gap_m=12.0), dict(junction_ahead_m=9.0, exit_room_m=1.0),
+            dict(diverging_gap_m=0.5, junction_ahead_m=30.0, exit_room_m=0.0)]
     for speed in (0.0, 3.3, 12.0, 13.0, 13.9, 15.0):
         for v_des in (13.9, 8.33, 3.0, None):
-            view = EgoView("a", speed, L, W, K, 10.0, 8.0, (), time_s=0.0,
-                           v_desired_mps=v_des)
-            assert skip.decide(view) == computed.decide(view), (speed, v_des)
+            for kw in lone:
+                view = EgoView("a", speed, L, W, K, 10.0, 8.0, (), time_s=0.0,
+                               v_desired_mps=v_des, **kw)
+                got = skip.decide(view)
+                assert got == computed.decide(view), (speed, v_des, kw)
+                assert math.isfinite(got.accel_mps2)
+    for bad in (0.0, -1.0, 1e-11, math.inf, math.nan):
+        view = EgoView("a", 5.0, L, W, K, 10.0, 8.0, (), time_s=0.0, v_desired_mps=bad)
+        for chain in (skip, computed):
+            with pytest.raises(ValueError):
+                chain.decide(view)
     # the paper's chain keeps computing it
     paper = make_policy("paper", NashController(P))
     assert not any(getattr(r, "cruise_follows", False) for r in paper.rules)
