@@ -51,6 +51,7 @@ from gt_plugin.game import GameParams, VehicleState
 __all__ = ["RESOLUTION_DIGITS", "PolicyOptions", "Candidate", "Draft", "Rule", "Policy",
            "VehiclePolicy", "SelectPartners", "WithinReach", "PlayGame", "Hold", "Limits",
            "FollowDiverging", "paper_rules", "to_controller", "controller_angle", "follow_accel",
+           "cruises_alone",
            "footprint_d_safe_m", "PARTNER", "UNKNOWN", "CLEARED", "SIGNAL", "OUT_OF_REACH"]
 
 RESOLUTION_DIGITS = 9  # states enter the controller rounded to 1e-9 (see the module docstring)
@@ -283,15 +284,24 @@ class GameMemory:
     free: dict[tuple[float, float | None], float] = field(default_factory=dict)
 
 
+def cruises_alone(view: EgoView, draft: Draft) -> bool:
+    """A vehicle with no encounter, no partner played and nothing held, whose desired speed comes
+    from the world and is one the game can use (positive and finite in controller units): what
+    the ``safe`` chain's ``CruiseAtDesired`` drives, and :class:`PlayGame` then leaves to it."""
+    v = view.v_desired_mps
+    if v is None or view.encounters or draft.played or draft.held:
+        return False
+    return 0.0 < to_controller(v, view.scale) < math.inf
+
+
 @dataclass(frozen=True)
 class PlayGame:
     """Solve the game with the partners (or drive alone), the command in world units.
 
-    ``cruise_follows``: a later rule sets the command of a vehicle with no encounter at all and
-    a desired speed from the world (the ``safe`` chain's ``CruiseAtDesired``, right after this
-    rule, on exactly that condition), so the free-driving answer it would replace is not computed
-    (about half of such a decision's time). The two conditions are written twice; the test that
-    compares the chain with and without it holds them together."""
+    ``cruise_follows``: a later rule sets the command where :func:`cruises_alone` holds (the
+    ``safe`` chain's ``CruiseAtDesired``, right after this rule, on that same test), so the
+    free-driving answer it would replace is not computed (about half of such a decision's
+    time)."""
 
     controller: Controller
     memory: GameMemory = field(default_factory=GameMemory)
@@ -324,8 +334,7 @@ class PlayGame:
             draft.nearest_m = nearest
         elif draft.held:
             accel = 0.0
-        elif self.cruise_follows and not view.encounters and v_des is not None \
-                and 0.0 < v_des < math.inf:
+        elif self.cruise_follows and cruises_alone(view, draft):
             return  # the next rule sets it (a desired speed it cannot use still raises below)
         else:
             accel = self._free(speed, v_des)

@@ -135,7 +135,7 @@ from gt_plugin.control.controllers import Controller
 from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
 from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
                                       PlayGame, Rule, SelectPartners, WithinReach,
-                                      follow_accel, paper_rules)
+                                      cruises_alone, follow_accel, paper_rules)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
                                       standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
@@ -215,7 +215,7 @@ class CruiseAtDesired:
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         v_des = view.v_desired_mps
-        if v_des is None or draft.played or draft.held or view.encounters:
+        if v_des is None or not cruises_alone(view, draft):
             return
         a = (v_des - view.speed_mps) / self.dt_s
         draft.accel_mps2 = min(max(a, -view.max_decel_mps2), view.max_accel_mps2)
