@@ -190,7 +190,10 @@ def _parser() -> argparse.ArgumentParser:
                     help="SUMO metres per controller metre (default 1: full scale)")
     ap.add_argument("--duration", type=float, default=300.0,
                     help="simulated span from the configuration's begin [s] (default 300)")
-    ap.add_argument("--seeds", type=int, default=1, help="seeds 0..N-1 (default 1)")
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="seeds 0..N-1, or K..K+N-1 with --first-seed K (default 1)")
+    ap.add_argument("--first-seed", type=int, default=0, metavar="K",
+                    help="the first seed (default 0): more seeds for a survey already run")
     ap.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 1)),
                     help="local worker processes (default: the number of cores)")
     ap.add_argument("--scheduler", metavar="ADDRESS",
@@ -230,7 +233,8 @@ def _shares(text: str) -> list[float]:
 
 def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
     shares = _shares(args.share)
-    for name, value, low in (("--seeds", args.seeds, 1), ("--workers", args.workers, 1)):
+    for name, value, low in (("--seeds", args.seeds, 1), ("--workers", args.workers, 1),
+                             ("--first-seed", args.first_seed, 0)):
         if value < low:
             raise UserError(f"{name} {value}: must be >= {low}")
     if not (math.isfinite(args.duration) and args.duration > 0):
@@ -247,7 +251,8 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
     sumo_args = tuple(absolute_sumo_args(extra))
     config = os.path.abspath(cfg.path)  # as named (a symlink keeps its name: the network column)
     tasks: list[TrafficTask] = []
-    for seed in range(args.seeds):
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    for seed in seeds:
         common = dict(config=config, seed=seed, duration_s=args.duration,
                       controller=args.controller, role=args.role, policy=args.policy,
                       params=params, scale=args.scale, extra=sumo_args)
@@ -257,7 +262,9 @@ def _main(args: argparse.Namespace, extra: list[str], stream: IO[str]) -> int:
         ("config_sha256", digest(Path(config).read_bytes()), "the configuration's contents"),
         ("params_sha256", params_sha, "the parameter set's values"),
         ("shares", ",".join(_fmt(v) for v in shares), "--share"),
-        ("seeds", str(args.seeds), "--seeds"),
+        # N for seeds 0..N-1 (as before --first-seed), else the range
+        ("seeds", str(args.seeds) if seeds.start == 0 else f"{seeds.start}..{seeds.stop - 1}",
+         "--seeds"),
         ("duration_s", _fmt(args.duration), "--duration"),
         ("scale", _fmt(args.scale), "--scale"),
         ("sumo_args", shlex.join(sumo_args), "SUMO's options"),

@@ -175,7 +175,29 @@ def test_the_traffic_command_writes_one_row_per_model_and_repeats_itself(nets, t
     assert outs[0] == outs[1]  # same seed, same rows, but for the wall-clock columns
 
 
+def test_a_first_seed_runs_the_seeds_a_longer_survey_would(nets, tmp_path):
+    """``--first-seed 1 --seeds 1`` adds seed 1 to a survey of seed 0: the rows of ``--seeds 2``
+    for it, but for the wall-clock columns and the seeds it names."""
+    def rows(name: str, *args: str) -> list[dict[str, str]]:
+        out = tmp_path / name
+        r = subprocess.run([sys.executable, "-m", "gt_plugin.traffic", str(nets["random"]),
+                            "--share", "0.5", "--duration", "20", "--workers", "1",
+                            "--policy", "safe", "--output", str(out), *args],
+                           capture_output=True, text=True, cwd=ROOT, timeout=600)
+        assert r.returncode == 0, r.stderr
+        with open(out, newline="") as f:
+            return [{k: v for k, v in row.items() if k not in WALL} for row in csv.DictReader(f)]
+
+    both = rows("both.csv", "--seeds", "2")
+    later = rows("later.csv", "--first-seed", "1")
+    assert [r["seed"] for r in later] == ["1", "1"] and later[0]["seeds"] == "1..1"
+    assert {r["seeds"] for r in both} == {"2"}
+    assert [{**r, "seeds": ""} for r in both if r["seed"] == "1"] == \
+        [{**r, "seeds": ""} for r in later]
+
+
 @pytest.mark.parametrize("args, needle", [
+    (["--first-seed", "-1"], "--first-seed -1: must be >= 0"),
     (["--share", "0"], "--share 0: 0 is not in (0, 1]"),
     (["--share", "x"], "'x' is not a number"),
     (["--seeds", "0"], "--seeds 0: must be >= 1"),

@@ -1,0 +1,137 @@
+"""How fast can any loop that commands these vehicles be? SUMO's step with the plugin's own
+commands replayed, no decision made.
+
+For each network and share, in one process: SUMO's own run of the span (bare libsumo), then
+``gt_plugin.run``'s loop (as ``benchmarks.traffic_scale`` runs it) with every write it sends to
+SUMO recorded step by step (speeds, speed and lane-change modes, types, parameters), then a bare
+loop that sends the recorded writes at the same steps and steps SUMO, reading nothing. The
+replay drives the same traffic (SUMO is deterministic and the plugin's reads change nothing in
+it; checked: the vehicle-steps of the two runs are printed and must agree), so its time is the
+floor of any loop that gives the same commands, however fast its own reads and decisions: SUMO's
+step under the commands plus the calls that send them. Printed: SUMO's own stepping time, the
+plugin's, its SUMO-step phase, the replay's step alone and with the writes, and the ratios of
+the last two to SUMO's own (the best a loop sending these commands could show against the
+issue's mark). Wall times vary by about +/-20% on a shared 2-core machine; run it idle.
+
+    python -m benchmarks.command_floor [--networks cologne3,ingolstadt21] [--shares 0.1,1]
+        [--policy safe] [--duration 300]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Callable
+
+from benchmarks.traffic_scale import ARGS, bare, package
+from gt_plugin.game import warm_up
+from gt_plugin.geometry.kernels import warm_up_geometry
+from gt_plugin.paramsets import load_params
+from gt_plugin.sumo.networks import default_dest, fetch_resco
+from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
+
+# the SumoWorld methods that change SUMO's state (every other one only reads)
+WRITES = ("set_speed", "take_control", "set_lane_change_mode", "retype", "set_parameter")
+
+Write = tuple[str, tuple]
+
+
+class RecordingWorld(SumoWorld):
+    """A SumoWorld that keeps, for every step, the writes sent before it (in order)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.steps: list[list[Write]] = [[]]
+        for name in WRITES:
+            setattr(self, name, self._recording(name, getattr(self, name)))
+
+    def _recording(self, name: str, send: Callable[..., None]) -> Callable[..., None]:
+        def write(*args: object) -> None:
+            self.steps[-1].append((name, args))
+            send(*args)
+        return write
+
+    def step(self) -> None:
+        super().step()
+        self.steps.append([])
+
+
+def record(cfg: str, duration: float, share: float, policy: str
+           ) -> tuple[float, float, int, list[list[Write]]]:
+    """The plugin's run over the span: stepping time [s], its SUMO-step phase [s], its
+    vehicle-steps, and the writes of each step."""
+    pkg = package()
+    phases = pkg.loop.PhaseTimes()
+    w = RecordingWorld(cfg, ARGS)
+    try:
+        end = w.time_s() + duration
+        outputs = pkg.outputs.RunOutputs(cfg, None, None,
+                                         dict.fromkeys(pkg.trace.RUN_PROVENANCE, ""))
+        options = pkg.loop.LoopOptions(scale=1.0, params=load_params("full-scale"), end_s=end,
+                                       policy=policy, assign=pkg.specs.ShareAssignment(0, share))
+        t0 = time.perf_counter()
+        pkg.loop.run_loop(w, options, outputs.listeners, phases=phases)
+        return (time.perf_counter() - t0, phases.ns["sumo"] / 1e9, phases.vehicle_steps,
+                w.steps)
+    finally:
+        w.close()
+
+
+def replay(cfg: str, steps: list[list[Write]]) -> tuple[float, float, int]:
+    """The recorded writes sent at their steps: the whole time [s], SUMO's steps alone [s], and
+    the vehicle-steps (vehicles present at each step, summed)."""
+    w = SumoWorld(cfg, ARGS)
+    try:
+        calls = {name: getattr(w, name) for name in WRITES}
+        ids = w.vehicle_ids
+        step_s = 0.0
+        vehicle_steps = 0
+        t0 = time.perf_counter()
+        for writes in steps[:-1]:  # the last list: writes after the last step (none are sent)
+            vehicle_steps += len(ids())
+            for name, args in writes:
+                calls[name](*args)
+            t1 = time.perf_counter()
+            w.step()
+            step_s += time.perf_counter() - t1
+        return time.perf_counter() - t0, step_s, vehicle_steps
+    finally:
+        w.close()
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--networks", default="cologne3,ingolstadt21",
+                    help="RESCO nets, comma-separated; '_unsig' for the version without signals")
+    ap.add_argument("--shares", default="0.1,1", help="shares of game vehicles")
+    ap.add_argument("--policy", default="safe", help="control policy (default safe)")
+    ap.add_argument("--duration", type=float, default=300.0, help="simulated seconds (300)")
+    args = ap.parse_args()
+    names = [n.strip() for n in args.networks.split(",")]
+    cfgs = fetch_resco(default_dest(), tuple({n.removesuffix("_unsig") for n in names}))
+    sumo_binary_env()
+    warm_up(load_params("full-scale").base)
+    warm_up_geometry()
+    print(f"{args.duration:g} s of each network from its begin; game vehicles: --share S "
+          f"--params full-scale --scale 1 --policy {args.policy}; stepping time, start-up left "
+          "out; replay: the plugin's writes sent at their steps, nothing read")
+    print("| network | share | SUMO own [s] | plugin [s] (ratio) | plugin's SUMO step [s] | "
+          "replay's SUMO step [s] | replay with its writes [s] | floor: replay / SUMO own | "
+          "vehicle-steps, plugin / replay | writes per step |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for name in names:
+        cfg = str(cfgs[name])
+        bare(cfg, 5.0)  # warm the file cache and libsumo once
+        for share in (float(s) for s in args.shares.split(",")):
+            t_bare = bare(cfg, args.duration)
+            t_plug, t_plug_step, vs_plug, steps = record(cfg, args.duration, share, args.policy)
+            t_rep, t_rep_step, vs_rep = replay(cfg, steps)
+            writes = sum(len(s) for s in steps) / max(len(steps) - 1, 1)
+            print(f"| {name} | {share:g} | {t_bare:.2f} | {t_plug:.2f} ({t_plug / t_bare:.1f}x)"
+                  f" | {t_plug_step:.2f} | {t_rep_step:.2f} | {t_rep:.2f} | "
+                  f"{t_rep / t_bare:.2f}x | {vs_plug} / {vs_rep} | {writes:.1f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
