@@ -61,3 +61,17 @@ def test_the_chain_benchmark_prints_both_chains_and_their_ratio():
     assert all(float(ln.split("|")[3]) > 0 for ln in rows.values())
     for kind in ("cruising", "accelerating"):
         assert f"{kind}: shipped / computed, medians:" in r.stdout
+
+
+def test_the_command_floor_replays_the_plugins_traffic():
+    """The replay of the plugin's writes drives the same traffic (vehicles present and arrived
+    at every step): else its time would be no floor of the plugin's run."""
+    r = _bench("benchmarks.command_floor", "--networks", "cologne1", "--shares", "1",
+               "--duration", "30")
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = [ln for ln in r.stdout.splitlines() if ln.startswith("| cologne1 |")]
+    assert len(rows) == 1
+    cells = [c.strip() for c in rows[0].split("|")]
+    plugin_steps, replay_steps = cells[9].split(" / ")
+    assert plugin_steps == replay_steps and int(plugin_steps) > 0
+    assert cells[10] == "yes" and float(cells[11]) > 0  # the same traffic, writes sent
