@@ -133,9 +133,9 @@ from typing import ClassVar
 
 from gt_plugin.control.controllers import Controller
 from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, time_to_cover_s
-from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, PolicyOptions,
-                                      PlayGame, Rule, SelectPartners, WithinReach,
-                                      cruises_alone, follow_accel, paper_rules)
+from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, FollowDiverging,
+                                      PlayGame, PolicyOptions, Rule, SelectPartners,
+                                      WithinReach, cruises_alone, follow_accel, paper_rules)
 from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
                                       standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
@@ -145,7 +145,8 @@ from gt_plugin.game import GameParams
 __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "waits_in_the_way",
            "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
-           "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me"]
+           "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me",
+           "FollowDivergingWithin", "within_room"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
@@ -524,6 +525,52 @@ class BreakDeadlocks:
                     mem.me_key = mine
 
 
+def within_room(view: EgoView, accel_mps2: float, room_m: float, dt_s: float,
+                b_mps2: float) -> float:
+    """``accel_mps2`` if the ego can still stop within ``room_m`` (1 m to spare, as
+    car-following's) after one step of it, braking at ``b_mps2`` (or the view's braking, if less)
+    after its brake delay; else the lesser of it and the braking that stops it there
+    (:func:`~gt_plugin.control.policy.follow_accel`) [world m/s^2]."""
+    v1 = max(view.speed_mps + accel_mps2 * dt_s, 0.0)
+    b = min(b_mps2, view.brake_decel_mps2)
+    if v1 * dt_s + stopping_distance_m(v1, b, dt_s + view.brake_delay_s) > room_m - 1.0:
+        return min(accel_mps2, follow_accel(view, room_m))
+    return accel_mps2
+
+
+@dataclass(frozen=True)
+class FollowDivergingWithin:
+    """The paper chain's :class:`~gt_plugin.control.policy.FollowDiverging`, and car-following
+    behind a diverging vehicle that moves: behind a vehicle that left the ego's approach lane on
+    another link and is still in its way, the command is kept while the other moves
+    (``EgoView.diverging_speed_mps`` at least ``REST_SPEED_MPS``) and the ego can still stop
+    within the gap after this step (:func:`within_room`); else, as the paper chain's, at most the
+    braking that stops it within the gap.
+
+    Why: the paper chain's cap alone never starts a vehicle at rest (the braking that stops it
+    within any gap is 0), so one that stopped behind a diverging vehicle stayed until the other
+    had parted from its path altogether, however far it had driven on (cologne3 at 100%, seed
+    0: a game car stood 3.2 m before a junction for 100 s behind one 30 m ahead; 24 cars behind
+    it stalled). It does not close in on one that stands: measured along the two paths the gap
+    is exact only while the bodies lie along them, and SUMO places the rear of a car that
+    changed lanes on leaving a junction on the lane it left (cologne3 without signals: a car
+    following up to a standing one hit it with 7.7 m of gap reported)."""
+
+    params: GameParams
+    name: str = "follow diverging"
+    acts_alone: ClassVar[bool] = True
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        gap = view.diverging_gap_m
+        if gap == math.inf:
+            return
+        b_max = min(view.max_decel_mps2, max(-self.params.actions_mps2[0], 0.0) * view.scale)
+        if view.diverging_speed_mps >= REST_SPEED_MPS and b_max > 0:
+            draft.accel_mps2 = within_room(view, draft.accel_mps2, gap, self.params.dt_s, b_max)
+        else:
+            draft.accel_mps2 = min(draft.accel_mps2, follow_accel(view, gap))
+
+
 @dataclass(frozen=True)
 class KeepClear:
     """SUMO's own drivers do not enter a junction they cannot leave: stop before a junction whose
@@ -694,7 +741,8 @@ class SafetyFilter:
             return
         static = frozenset(c.seen.other_id for c in draft.candidates if c.status == STANDING)
         guard = []
-        room = math.inf  # behind every vehicle merged ahead of the ego (it follows them)
+        # behind every vehicle merged ahead of the ego and one diverging ahead (it follows them)
+        room = view.diverging_gap_m
         for e in view.encounters:
             if not e.known:
                 continue
@@ -718,15 +766,9 @@ class SafetyFilter:
             accel, changed = filter_command(view, accel, [a * k for a in acts], p.dt_s, guard,
                                             a_max, b_max, self.options, static, prompt)
         if room < math.inf:
-            # the command kept only if the ego can still stop within the room after this step
-            # (1 m to spare, as car-following's), else the braking that stops it there
-            v1 = max(view.speed_mps + accel * p.dt_s, 0.0)
-            b = min(b_max, view.brake_decel_mps2)
-            if v1 * p.dt_s + stopping_distance_m(v1, b, p.dt_s + view.brake_delay_s) \
-                    > room - 1.0:
-                behind = follow_accel(view, room)
-                if behind < accel:
-                    accel, changed = behind, True
+            behind = within_room(view, accel, room, p.dt_s, b_max)
+            if behind != accel:
+                accel, changed = behind, True
         if changed:
             draft.accel_mps2 = accel
             draft.note = "filter"
@@ -777,6 +819,8 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     k, play = next((n, r) for n, r in enumerate(rules) if isinstance(r, PlayGame))
     rules[k] = PlayGame(play.controller, play.memory, cruise_follows=True)  # CruiseAtDesired's
     _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
+    k = next(n for n, r in enumerate(rules) if isinstance(r, FollowDiverging))
+    rules[k] = FollowDivergingWithin(params)
     rules += [KeepClear(), GiveWay(name),
               SafetyFilter(params, controller.role, name, options.safety)]
     return rules

@@ -178,6 +178,9 @@ class EgoView(NamedTuple):
         How its drivetrain carries out full braking: it stops within ``v * brake_delay_s +
         v**2 / (2 * brake_decel_mps2)`` (the hil stage measures its QCar's); 0 and inf where the
         command is carried out as given (SUMO). The paper policy ignores them.
+    diverging_speed_mps
+        The speed of the vehicle ``diverging_gap_m`` is measured to [m/s]; NaN if none. The
+        paper policy ignores it.
     """
 
     vehicle_id: str
@@ -197,6 +200,7 @@ class EgoView(NamedTuple):
     uncertainty: Uncertainty = EXACT
     brake_delay_s: float = 0.0
     brake_decel_mps2: float = math.inf
+    diverging_speed_mps: float = math.nan
 
 
 class Decision(NamedTuple):

@@ -101,9 +101,9 @@ class Look(NamedTuple):
     junction_ahead_m, exit_room_m
         Its centre to the start of the next junction it has not entered, and the free length
         beyond that junction's exit before a slow vehicle ahead (inf: none).
-    diverging_gap_m
+    diverging_gap_m, diverging_speed_mps
         Its front to the rear of a vehicle that left its approach lane on another link and is
-        still in its way (inf: none).
+        still in its way (inf: none), and that vehicle's speed (NaN: none).
     """
 
     meetings: tuple[Meeting, ...]
@@ -111,6 +111,7 @@ class Look(NamedTuple):
     junction_ahead_m: float = math.inf
     exit_room_m: float = math.inf
     diverging_gap_m: float = math.inf
+    diverging_speed_mps: float = math.nan
 
 
 NOTHING_AHEAD = Look(())
@@ -236,7 +237,7 @@ class LinkScene:
         links, get, at = self._links, self._get, self._index.at
         conflict, known = links.conflict, links.known_conflicts
         found: dict[str, tuple[Meeting, Passage, float]] = {}
-        ahead, room, gap = math.inf, math.inf, math.inf
+        ahead, room, gap, gap_speed = math.inf, math.inf, math.inf, math.nan
         # inside a junction: its centre past the start, or its front on one of that junction's
         # internal lanes (not another's: two junctions in a row)
         my_junction = junction_of(ego.lane_id) if ego.lane_id.startswith(":") else None
@@ -274,8 +275,9 @@ class LinkScene:
                         rear_past = -occ.to_start_m - other.length_m / 2
                         my_front = mine.s_start_m - (s_me + half)
                         ahead_of_me = -occ.to_start_m > s_me - mine.s_start_m  # centre first
-                        if ahead_of_me and rear_past < links.apart_after(mlink, olink):
-                            gap = min(gap, my_front + rear_past)
+                        if ahead_of_me and rear_past < links.apart_after(mlink, olink) \
+                                and my_front + rear_past < gap:
+                            gap, gap_speed = my_front + rear_past, other.speed_mps
                     continue
                 c = known.get((mlink.key, olink.key), _UNSEEN)
                 if c is _UNSEEN:
@@ -310,7 +312,7 @@ class LinkScene:
         if not found:
             if ahead == math.inf and gap == math.inf:
                 return NOTHING_AHEAD
-            return Look((), (), ahead, room, gap)
+            return Look((), (), ahead, room, gap, gap_speed)
         mutual = []
         if len(found) > 1:
             items = list(found.values())
@@ -324,7 +326,8 @@ class LinkScene:
                     if c is not None:
                         mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
                                                       tb + c.s_b, c.angle_rad))
-        return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap)
+        return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap,
+                    gap_speed)
 
     def _across(self, ego: EgoKnowledge, other: Sighting, d_me: float,
                 d_other: float) -> tuple[bool | None, bool | None]:

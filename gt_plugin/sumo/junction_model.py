@@ -17,19 +17,44 @@ the step it is on an internal lane until it leaves it; its own mode again after)
 lane-change model moves a car sideways by a lane width in one step on an internal edge of
 several lanes, checking gaps on the target lane only, not on the other internal edges that
 overlap it, and no view can foresee the jump (two game-vehicle collisions on cologne3 at 100%).
+Nor does it change lanes just before a junction, once it could no longer stop
+``APPROACH_HOLD_M`` short of the stop line (:func:`committed_to_link`; slower than
+``APPROACH_FREE_MPS`` it may): SUMO makes a change that was blocked until then at the very end of
+the approach, and the car enters the junction on another link than the one its view showed.
 """
 
 from __future__ import annotations
 
 from gt_plugin.sumo.world import SumoWorld
 
-__all__ = ["JUNCTION_MODE", "GAME_TYPE_SUFFIX", "INSIDE_LANE_CHANGE_MODE", "JunctionModelShare"]
+__all__ = ["JUNCTION_MODE", "GAME_TYPE_SUFFIX", "INSIDE_LANE_CHANGE_MODE", "JunctionModelShare",
+           "committed_to_link", "APPROACH_HOLD_M", "APPROACH_FREE_MPS"]
 
 # 0b0011111: safe speed, max accel, max decel, right of way, brake for red; bit 5 off: respect
 # foes already inside the junction (SUMO's default mode)
 JUNCTION_MODE = 31
 GAME_TYPE_SUFFIX = "@gt"
 INSIDE_LANE_CHANGE_MODE = 0  # no lane change of its own (strategic, cooperative, speed, right)
+# before a junction: no lane change while the car could no longer stop this far short of the
+# stop line (a zone of a shallow merge begins up to ~20 m before its point), unless it is slow
+APPROACH_HOLD_M = 20.0  # [world m]
+APPROACH_FREE_MPS = 2.0  # [world m/s] slower than this it may change (it stops within 0.5 m)
+
+
+def committed_to_link(to_stop_m: float, speed_mps: float, decel_mps2: float, dt_s: float
+                      ) -> bool:
+    """Whether a car whose front is ``to_stop_m`` before the next junction's stop line keeps
+    the lane (and so the link) it is on: it could no longer stop ``APPROACH_HOLD_M`` short of
+    the line, and it is not slow.
+
+    Why: SUMO changes a car's lane at the end of an approach (a strategic change blocked
+    until then), and the car enters the junction on another link than the one its view
+    showed, inside a merge's zone (cologne3 at 100%, seeds 0 and 5: two collisions); a change
+    made earlier leaves it room to stop for what the new link meets."""
+    if speed_mps < APPROACH_FREE_MPS:
+        return False
+    reach = speed_mps * dt_s + speed_mps * speed_mps / (2.0 * decel_mps2)
+    return to_stop_m < reach + APPROACH_HOLD_M
 
 
 class JunctionModelShare:
@@ -69,9 +94,10 @@ class JunctionModelShare:
         self._members.discard(vehicle_id)
         self._held.pop(vehicle_id, None)
 
-    def on_lane(self, vehicle_id: str, lane_id: str) -> None:
-        """A member on ``lane_id`` this step: no lane changes while it is inside a junction."""
-        inside = lane_id.startswith(":")
+    def on_lane(self, vehicle_id: str, lane_id: str, committed: bool = False) -> None:
+        """A member on ``lane_id`` this step: no lane changes while it is inside a junction, or
+        ``committed`` to the link ahead (see :func:`committed_to_link`)."""
+        inside = lane_id.startswith(":") or committed
         held = vehicle_id in self._held
         if inside == held or vehicle_id not in self._members:
             return

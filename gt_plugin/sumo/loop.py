@@ -38,7 +38,7 @@ from gt_plugin.paramsets import PAPER, ParamSet
 from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkScene, Sighting,
                                   register_game_vehicle, view_of)
 from gt_plugin.specs import parse_spec
-from gt_plugin.sumo.junction_model import JunctionModelShare
+from gt_plugin.sumo.junction_model import JunctionModelShare, committed_to_link
 from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
 
 __all__ = ["LoopOptions", "PhaseTimes", "run_loop"]
@@ -282,7 +282,14 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 t0 = clock()
             me = obs[gid]
             h = here[gid]
-            share.on_lane(gid, me.lane_id)
+            front = h.s_m + me.length_m / 2
+            to_stop = math.inf
+            for pas in passages[gid]:
+                if pas.s_start_m >= front:
+                    to_stop = pas.s_start_m - front
+                    break
+            share.on_lane(gid, me.lane_id,
+                          committed_to_link(to_stop, me.speed_mps, g.max_decel_mps2, dt))
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
             # positional, in EgoKnowledge's order (the hot path): id, s, v, footprint, limits,
             # lane, its bounds (exact), braking (as commanded), desired speed, reach

@@ -1,0 +1,71 @@
+"""A vehicle that left the ego's approach lane on another link and is still in its way: the room
+to its rear and its speed, in the look and in the view (hand-made lanes, no SUMO): W_in leads
+straight on to E_out and, turning left, to N_out."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import pytest
+
+from gt_plugin.geometry import build_path
+from gt_plugin.geometry.junctions import JunctionIndex, LinkTable
+from gt_plugin.perception import view_of
+from gt_plugin.perception.knowledge import SUMO_KNOWS, EgoKnowledge, Sighting
+from gt_plugin.perception.scene import LinkScene
+from tests.unit.geometry.lanes import HandMadeLanes
+from tests.unit.perception.reads import MovingReads
+
+L, W = 5.0, 1.8
+
+
+class Fork(HandMadeLanes):
+    def __init__(self) -> None:
+        self.shape = {
+            "W_in": [(-60.0, -1.6), (-8.0, -1.6)], ":j_0_0": [(-8.0, -1.6), (8.0, -1.6)],
+            "E_out": [(8.0, -1.6), (60.0, -1.6)],
+            ":j_1_0": [(-8.0, -1.6), (-4.0, -1.6), (0.0, 0.0), (1.6, 4.0), (1.6, 8.0)],
+            "N_out": [(1.6, 8.0), (1.6, 60.0)],
+        }
+        self.links = {"W_in": [("E_out", ":j_0_0"), ("N_out", ":j_1_0")],
+                      ":j_0_0": [("E_out", "")], ":j_1_0": [("N_out", "")]}
+
+    def link_info(self, from_lane, to_lane):
+        return True, False
+
+
+def _scene(other_past_start_m: float, other_mps: float):
+    src = Fork()
+    table = LinkTable(src)
+    paths = {"ego": build_path(src, "W_in", ["W_in", "E_out"]),
+             "d": build_path(src, "W_in", ["W_in", "N_out"])}
+    passages = {v: table.passages(p) for v, p in paths.items()}
+    index = JunctionIndex()
+    pas = passages["d"][0]
+    index.add("d", pas, -other_past_start_m)
+    seen = {"d": Sighting("d", True, pas.s_start_m + other_past_start_m, other_mps, L, W,
+                          ":j_1_0", True, False)}
+    scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
+                      MovingReads())
+    return scene, passages["ego"][0]
+
+
+@pytest.mark.parametrize("other_mps", [0.0, 4.0])
+def test_the_room_to_a_diverging_vehicle_and_its_speed(other_mps: float):
+    scene, mine = _scene(3.0, other_mps)
+    ego = EgoKnowledge("ego", 30.0, 8.0, L, W, lane_id="W_in")
+    look = scene.look(ego)
+    my_front = mine.s_start_m - (30.0 + L / 2)
+    rear_past = 3.0 - L / 2
+    assert look.diverging_gap_m == pytest.approx(my_front + rear_past)
+    assert look.diverging_speed_mps == other_mps
+    view = view_of(scene, ego, 1.0, 0.0)
+    assert view.diverging_gap_m == look.diverging_gap_m
+    assert view.diverging_speed_mps == other_mps
+
+
+def test_none_once_it_has_parted_from_the_egos_way():
+    scene, _ = _scene(15.0, 4.0)  # well along its turn, away from the straight link
+    look = scene.look(EgoKnowledge("ego", 30.0, 8.0, L, W, lane_id="W_in"))
+    assert look.diverging_gap_m == math.inf and math.isnan(look.diverging_speed_mps)
