@@ -554,7 +554,10 @@ class FollowDivergingWithin:
     it stalled). It does not close in on one that stands: measured along the two paths the gap
     is exact only while the bodies lie along them, and SUMO places the rear of a car that
     changed lanes on leaving a junction on the lane it left (cologne3 without signals: a car
-    following up to a standing one hit it with 7.7 m of gap reported)."""
+    following up to a standing one hit it with 7.7 m of gap reported). Limits: one that crawls
+    (``REST_SPEED_MPS`` or faster) counts as moving, so the ego may close in on it as on any car
+    ahead, to a metre of the reported gap; and the safety filter keeps only the room behind it
+    (see :class:`SafetyFilter`)."""
 
     params: GameParams
     name: str = "follow diverging"
@@ -713,9 +716,12 @@ class SafetyFilter:
     permissive green by the light's), a pair a red light keeps apart, and a
     partner that defers to the ego; deadlock members standing by the shared rule
     (:data:`STANDING`) are guarded as standing still. A vehicle merged ahead
-    (:func:`merged_gap_m`) is followed instead: the command is kept only if the ego can still
-    stop within the room behind it after this step (1 m to spare), else the braking that stops
-    it there."""
+    (:func:`merged_gap_m`) is followed instead, and so is one diverging ahead of it
+    (``EgoView.diverging_gap_m``): the command is kept only if the ego can still stop within the
+    room behind them after this step (1 m to spare), else the braking that stops it there. Where
+    the filter raises the command to keep the ego out of another's zone, it may so close in on a
+    diverging vehicle that stands, within that room (:class:`FollowDivergingWithin` alone does
+    not)."""
 
     params: GameParams
     role: str

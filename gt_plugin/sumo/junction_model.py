@@ -13,7 +13,8 @@ each game vehicle gets a copy of its vType (``<type>@gt``, its speed factor kept
 vehicle's ``junctionModel.ignoreTypes`` names the game copies and the rule-ignoring types seen.
 
 Inside a junction a member changes no lanes (lane-change mode ``INSIDE_LANE_CHANGE_MODE`` from
-the step it is on an internal lane until it leaves it; its own mode again after): SUMO's
+the step it is on an internal lane until it leaves it; its own mode again after, unless it is
+committed to the next junction's link, below): SUMO's
 lane-change model moves a car sideways by a lane width in one step on an internal edge of
 several lanes, checking gaps on the target lane only, not on the other internal edges that
 overlap it, and no view can foresee the jump (two game-vehicle collisions on cologne3 at 100%).
@@ -21,6 +22,10 @@ Nor does it change lanes just before a junction, once it could no longer stop
 ``APPROACH_HOLD_M`` short of the stop line (:func:`committed_to_link`; slower than
 ``APPROACH_FREE_MPS`` it may): SUMO makes a change that was blocked until then at the very end of
 the approach, and the car enters the junction on another link than the one its view showed.
+Limits: a change SUMO needs to follow the route waits until the car is slow (the path is built
+on the lane SUMO will move it to, so its view shows that lane's link meanwhile); on a lane
+shorter than the window (28 m at 8 m/s) a car at speed changes none; a lane-change mode set by
+another client while a car is held is replaced by the car's own when the hold ends.
 """
 
 from __future__ import annotations
@@ -38,7 +43,7 @@ INSIDE_LANE_CHANGE_MODE = 0  # no lane change of its own (strategic, cooperative
 # before a junction: no lane change while the car could no longer stop this far short of the
 # stop line (a zone of a shallow merge begins up to ~20 m before its point), unless it is slow
 APPROACH_HOLD_M = 20.0  # [world m]
-APPROACH_FREE_MPS = 2.0  # [world m/s] slower than this it may change (it stops within 0.5 m)
+APPROACH_FREE_MPS = 2.0  # [world m/s] slower, it may change (it stops within 0.7 m: a step, braking)
 
 
 def committed_to_link(to_stop_m: float, speed_mps: float, decel_mps2: float, dt_s: float
@@ -65,7 +70,8 @@ class JunctionModelShare:
         self._members: set[str] = set()
         self._ignore: set[str] = set()
         self._dirty = False
-        self._held: dict[str, int] = {}  # members inside a junction -> their own lane-change mode
+        # members held (inside a junction, or committed to the link ahead) -> their own mode
+        self._held: dict[str, int] = {}
 
     def join(self, vehicle_id: str) -> None:
         """A game vehicle joins: its own game type, the junction model's speed mode."""

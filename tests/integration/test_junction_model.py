@@ -34,6 +34,11 @@ class _Looks:
         # (inside a junction, committed to the link ahead, mode)
         self.lane_change: dict[str, set[tuple[bool, bool, int]]] = {}
 
+    def _dt(self) -> float:
+        import libsumo
+
+        return libsumo.simulation.getDeltaT()
+
     def step(self, snap: StepSnapshot) -> bool:
         v = self._v
         for d in snap.decisions:
@@ -43,7 +48,7 @@ class _Looks:
                  v.getParameter(vid, "junctionModel.ignoreTypes")))
             view = d.view  # its front to the next junction's start, from the view's centre
             committed = committed_to_link(view.junction_ahead_m - view.length_m / 2,
-                                          view.speed_mps, view.max_decel_mps2, 0.1)
+                                          view.speed_mps, view.max_decel_mps2, self._dt())
             self.lane_change.setdefault(vid, set()).add(
                 (v.getLaneID(vid).startswith(":"), committed, v.getLaneChangeMode(vid)))
         games = {d.vehicle_id for d in snap.decisions}

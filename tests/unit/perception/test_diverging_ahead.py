@@ -69,3 +69,28 @@ def test_none_once_it_has_parted_from_the_egos_way():
     scene, _ = _scene(15.0, 4.0)  # well along its turn, away from the straight link
     look = scene.look(EgoKnowledge("ego", 30.0, 8.0, L, W, lane_id="W_in"))
     assert look.diverging_gap_m == math.inf and math.isnan(look.diverging_speed_mps)
+
+
+@pytest.mark.parametrize("near_first", [True, False])
+def test_of_two_diverging_vehicles_the_nearer_ones_room_and_speed(near_first: bool):
+    """The gap is to the nearer rear, and the speed is that vehicle's, whichever the index lists
+    first (the nearer one stands, the farther one drives on)."""
+    src = Fork()
+    table = LinkTable(src)
+    paths = {"ego": build_path(src, "W_in", ["W_in", "E_out"]),
+             "near": build_path(src, "W_in", ["W_in", "N_out"]),
+             "far": build_path(src, "W_in", ["W_in", "N_out"])}
+    passages = {v: table.passages(p) for v, p in paths.items()}
+    past = {"near": 3.0, "far": 6.0}
+    speed = {"near": 0.0, "far": 4.0}
+    index = JunctionIndex()
+    for vid in (("near", "far") if near_first else ("far", "near")):
+        index.add(vid, passages[vid][0], -past[vid])
+    seen = {v: Sighting(v, True, passages[v][0].s_start_m + past[v], speed[v], L, W, ":j_1_0",
+                        True, False) for v in past}
+    scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
+                      MovingReads())
+    look = scene.look(EgoKnowledge("ego", 30.0, 8.0, L, W, lane_id="W_in"))
+    my_front = passages["ego"][0].s_start_m - (30.0 + L / 2)
+    assert look.diverging_gap_m == pytest.approx(my_front + past["near"] - L / 2)
+    assert look.diverging_speed_mps == 0.0
