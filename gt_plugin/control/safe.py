@@ -52,13 +52,6 @@ footprint, 1 m to spare) instead of playing with it, giving way to it or staying
 which on an oblique merge begins many metres before the point. Side by side (no room behind it),
 it is a conflict as any other.
 
-**Two inside their zones before a merge** (:func:`later_inside_merge_room_m`). Where two game
-vehicles of this policy are both inside their zones before the point where their ways merge (a
-lane change at the stop line, or a shallow merge whose zone begins 15-20 m before the point), the
-later of the two (by its time to the point at its present speed, then its distance, then its id:
-both read the same order) follows the earlier, which keeps its command: before, both took the
-command that leaves the zones soonest, and they met.
-
 **The world's right of way toward the world's drivers.** SUMO's own vehicles give way by SUMO's
 rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 
@@ -153,7 +146,7 @@ __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "wait
            "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
            "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me",
-           "FollowDivergingWithin", "within_room", "later_inside_merge_room_m"]
+           "FollowDivergingWithin", "within_room"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
