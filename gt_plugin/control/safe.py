@@ -176,37 +176,6 @@ def merged_gap_m(view: EgoView, e: Encounter) -> float | None:
     return gap if gap > 0.0 else None
 
 
-def later_inside_merge_room_m(view: EgoView, e: Encounter, policy_name: str) -> float | None:
-    """Of two game cars of this policy that are both inside their zones before the point where
-    their ways merge: the room the ego has behind the other [m] if the ego is the later of the
-    two (by the time to the point at its present speed, then the distance, then the id: both
-    read the same order from the same states), negative where it is not behind it; None for any
-    other pair, and where the ego is the earlier one.
-
-    Why: both inside their zones, both filters took the command that leaves the zones soonest
-    and they met (cologne3 at 100%, seed 0: 14.7 and 17.1 m before a 6-degree merge, after a lane
-    change at the stop line); the later one now follows the earlier, which keeps its command."""
-    if not (e.merges and e.known and e.other_is_game and e.other_policy == policy_name
-            and e.ego_seen):
-        return None
-    d_me, d_o = e.ego_distance_m, e.other_distance_m
-    if d_me < 0.0 or d_o < 0.0:
-        return None
-    a = e.crossing_angle_rad
-    me_in, _ = zone_reach_m(view.length_m, view.width_m, e.other_width_m, a, e.ego_band_m)
-    o_in, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m, a, e.other_band_m)
-    if d_me > me_in or d_o > o_in:
-        return None
-    mine = (d_me / max(view.speed_mps, REST_SPEED_MPS), d_me, view.vehicle_id)
-    theirs = (d_o / max(e.other_speed_mps, REST_SPEED_MPS), d_o, e.other_id)
-    if mine < theirs:
-        return None
-    unc = view.uncertainty
-    behind = max(view.length_m / 2 + math.hypot(e.other_length_m, e.other_width_m) / 2,
-                 e.other_length_m / 2 + math.hypot(view.length_m, view.width_m) / 2)
-    return d_me - d_o - behind - unc.own_position_m - unc.other_position_m
-
-
 @dataclass(frozen=True)
 class FollowMerged:
     """A vehicle ahead of the ego past the point where their ways merge is followed, not played
@@ -790,10 +759,6 @@ class SafetyFilter:
                 room = min(room, gap)
                 continue
             if zone_cleared(view, e):
-                continue
-            later = later_inside_merge_room_m(view, e, self.policy_name)
-            if later is not None:
-                room = min(room, later)  # both inside before a merge, the ego later: it follows
                 continue
             if e.other_id not in static and (yields_to_me(view, e, self.policy_name)
                                              or signal_separates(e)
