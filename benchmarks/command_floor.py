@@ -20,17 +20,12 @@ issue's mark). Wall times vary by about +/-20% on a shared 2-core machine; run i
 
 from __future__ import annotations
 
-import argparse
 import math
 import time
 from typing import Callable
 
-from benchmarks.traffic_scale import ARGS, bare, package
-from gt_plugin.game import warm_up
-from gt_plugin.geometry.kernels import warm_up_geometry
-from gt_plugin.paramsets import load_params
-from gt_plugin.sumo.networks import default_dest, fetch_resco
-from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
+from benchmarks.traffic_scale import ARGS, bare, network_runs, plugin
+from gt_plugin.sumo.world import SumoWorld
 
 # the SumoWorld methods that change SUMO's state (every other one only reads)
 WRITES = ("set_speed", "take_control", "set_lane_change_mode", "retype", "set_parameter")
@@ -72,25 +67,19 @@ def traffic_after_step(w: SumoWorld) -> tuple[int, int, float]:
 
 def record(cfg: str, duration: float, share: float, policy: str
            ) -> tuple[float, float, int, list[list[Write]], list[tuple[int, int, float]]]:
-    """The plugin's run over the span: stepping time [s], its SUMO-step phase [s], its
-    vehicle-steps, the writes of each step and the traffic after each step (the time reading it
-    took left out of both times)."""
-    pkg = package()
-    phases = pkg.loop.PhaseTimes()
-    w = RecordingWorld(cfg, ARGS)
-    try:
-        end = w.time_s() + duration
-        outputs = pkg.outputs.RunOutputs(cfg, None, None,
-                                         dict.fromkeys(pkg.trace.RUN_PROVENANCE, ""))
-        options = pkg.loop.LoopOptions(scale=1.0, params=load_params("full-scale"), end_s=end,
-                                       policy=policy, assign=pkg.specs.ShareAssignment(0, share))
-        t0 = time.perf_counter()
-        pkg.loop.run_loop(w, options, outputs.listeners, phases=phases)
-        t = time.perf_counter() - t0
-        return (t - w.check_s, phases.ns["sumo"] / 1e9 - w.check_s, phases.vehicle_steps,
-                w.steps, w.traffic)
-    finally:
-        w.close()
+    """The plugin's run over the span (``benchmarks.traffic_scale.plugin``): stepping time [s],
+    its SUMO-step phase [s], its vehicle-steps, the writes of each step and the traffic after
+    each step (the time reading it took left out of both times)."""
+    made: list[RecordingWorld] = []
+
+    def world(config: str, args: list[str]) -> RecordingWorld:
+        made.append(RecordingWorld(config, args))
+        return made[0]
+
+    t, phases, _ = plugin(cfg, duration, share, policy, world=world)
+    w = made[0]
+    return (t - w.check_s, phases.ns["sumo"] / 1e9 - w.check_s, phases.vehicle_steps, w.steps,
+            w.traffic)
 
 
 def replay(cfg: str, steps: list[list[Write]]
@@ -123,18 +112,7 @@ def replay(cfg: str, steps: list[list[Write]]
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--networks", default="cologne3,ingolstadt21",
-                    help="RESCO nets, comma-separated; '_unsig' for the version without signals")
-    ap.add_argument("--shares", default="0.1,1", help="shares of game vehicles")
-    ap.add_argument("--policy", default="safe", help="control policy (default safe)")
-    ap.add_argument("--duration", type=float, default=300.0, help="simulated seconds (300)")
-    args = ap.parse_args()
-    names = [n.strip() for n in args.networks.split(",")]
-    cfgs = fetch_resco(default_dest(), tuple({n.removesuffix("_unsig") for n in names}))
-    sumo_binary_env()
-    warm_up(load_params("full-scale").base)
-    warm_up_geometry()
+    args, names, cfgs = network_runs(__doc__.splitlines()[0], "cologne3,ingolstadt21", "0.1,1")
     print(f"{args.duration:g} s of each network from its begin; game vehicles: --share S "
           f"--params full-scale --scale 1 --policy {args.policy}; stepping time, start-up left "
           "out; replay: the plugin's writes sent at their steps, nothing read")

@@ -19,8 +19,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import time
+from pathlib import Path
 from types import ModuleType
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -83,14 +84,15 @@ def package(name: str = "gt_plugin") -> Package:
                    m("specs"), m("paramsets"))
 
 
-def plugin(cfg: str, duration: float, share: float, policy: str, pkg: Package | None = None
+def plugin(cfg: str, duration: float, share: float, policy: str, pkg: Package | None = None,
+           world: Callable[[str, list[str]], SumoWorld] | None = None
            ) -> tuple[float, PhaseTimes, DecisionTimes]:
-    """``gt_plugin.run``'s loop over the span (of ``pkg``, else this tree's): its stepping time
-    [s], phases, decision times."""
+    """``gt_plugin.run``'s loop over the span (of ``pkg``, else this tree's; in a world made by
+    ``world``, else ``pkg``'s ``SumoWorld``): its stepping time [s], phases, decision times."""
     pkg = pkg or package()
     times = DecisionTimes()
     phases = pkg.loop.PhaseTimes()
-    w = pkg.world.SumoWorld(cfg, ARGS)
+    w = (world or pkg.world.SumoWorld)(cfg, ARGS)
     try:
         end = w.time_s() + duration
         # what the run command always keeps (no file: the provenance columns stay empty)
@@ -118,11 +120,15 @@ def decision_spread(us: list[float]) -> str:
     return f"{np.median(a):.1f} / {np.percentile(a, 95):.1f} / {a.max():.0f}"
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--networks", default="cologne3,ingolstadt21,cologne1,cologne1_unsig",
+def network_runs(description: str, networks: str, shares: str
+                 ) -> tuple[argparse.Namespace, list[str], dict[str, Path]]:
+    """The command line of a benchmark over RESCO nets and shares (``--networks``, ``--shares``,
+    ``--policy``, ``--duration``), the nets fetched and the kernels loaded: its arguments, the
+    network names and their configurations."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--networks", default=networks,
                     help="RESCO nets, comma-separated; '_unsig' for the version without signals")
-    ap.add_argument("--shares", default="0.1,0.3,1", help="shares of game vehicles")
+    ap.add_argument("--shares", default=shares, help="shares of game vehicles")
     ap.add_argument("--policy", default="safe", help="control policy (default safe)")
     ap.add_argument("--duration", type=float, default=300.0, help="simulated seconds (300)")
     args = ap.parse_args()
@@ -131,6 +137,12 @@ def main() -> int:
     sumo_binary_env()
     warm_up(load_params("full-scale").base)
     warm_up_geometry()
+    return args, names, cfgs
+
+
+def main() -> int:
+    args, names, cfgs = network_runs(__doc__.splitlines()[0],
+                                     "cologne3,ingolstadt21,cologne1,cologne1_unsig", "0.1,0.3,1")
     print(f"{args.duration:g} s of each network from its begin; game vehicles: --share S "
           f"--params full-scale --scale 1 --policy {args.policy}; stepping time, start-up left "
           "out")
