@@ -66,7 +66,13 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
   (``note = "give way"``). A driver told to ignore its foes (``jmIgnoreFoeProb``) keeps no rule:
-  it stays a player of the game, as the paper's obstacles are.
+  it stays a player of the game, as the paper's obstacles are;
+- where SUMO's junction model would let the ego in and hold it at its own link's internal
+  junction, and that place lies in another way's zone (inside some clusters it does: SUMO's own
+  drivers are hit there), the ego waits at its stop line instead while a foe that would hold it
+  is in its view (:class:`WaitOutside`, ``note = "wait outside"``). A holder it does not see yet
+  (SUMO's index shows a slow approacher only once it can reach the junction within the horizon)
+  can still hold it there.
 
 **A light's right of way among game vehicles.** Where two game vehicles of this policy meet at a
 light, one on a green with priority (``G``) and the other on a permissive green (``g``, a turn
@@ -146,7 +152,7 @@ __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "wait
            "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
            "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me",
-           "FollowDivergingWithin", "within_room"]
+           "FollowDivergingWithin", "within_room", "WaitOutside", "held_in_the_way_m"]
 
 COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
@@ -663,6 +669,68 @@ class GiveWay:
         draft.note = "give way"
 
 
+def held_in_the_way_m(view: EgoView) -> float | None:
+    """Where the ego, not yet in a junction, must stop instead of driving in: its front to that
+    junction's stop line [m], or None.
+
+    SUMO's junction model (which the ``safe`` cars drive inside) lets a car of a minor link into
+    the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
+    right of way comes: one of SUMO's own drivers (SUMO's model ignores the game's cars for a game
+    car) whose conflict lies beyond that point, on a major link and moving, or already inside.
+    On most links that place is clear of every other way; inside some clusters it lies in
+    another way's zone (the lanes' own band), and a driver on that way hits the car held there
+    (SUMO's own drivers collide so, docs/traffic.md). So while such a foe is in its view and some
+    other vehicle's zone (a red light's stream included: it may turn green) holds that place,
+    the ego waits at its stop line, where it stands in nobody's way. It does not ask how soon the
+    foe comes: SUMO's gap acceptance holds cars for foes that the ego's own estimate (present
+    speeds) would let it pass. The wait has no time limit of its own: it ends when no such foe
+    is in view (a light that stops the stream, a gap the view's reach shows)."""
+    length = view.length_m
+    holders: set[float] = set()
+    in_way: dict[float, float] = {}
+    for e in view.encounters:
+        wait = e.ego_wait_m  # NaN where its link has no internal junction
+        if not (wait - length / 2 >= -WAIT_SLACK_M) or e.ego_inside or e.ego_entry_m is None \
+                or not e.known or cleared(view, e):
+            continue
+        entry = e.ego_entry_m - length / 2  # its front to the stop line
+        if entry <= 0:
+            continue
+        # SUMO holds a game car only for its own drivers (it ignores the game's types), and
+        # only for one that comes: one standing before the junction requests nothing
+        if e.other_keeps_rules and e.ego_distance_m > wait and not signal_separates(e) and (
+                e.other_inside or (e.other_major is True and e.ego_major is False
+                                   and e.other_speed_mps >= REST_SPEED_MPS)):
+            holders.add(wait)
+        held = e.ego_distance_m - (wait - length / 2)  # its centre, held there, to the point
+        before, after = zone_reach_m(length, view.width_m, e.other_width_m,
+                                     e.crossing_angle_rad, e.ego_band_m)
+        if -after - WAIT_SLACK_M <= held <= before + WAIT_SLACK_M:
+            in_way[wait] = entry
+    # the nearest junction where it would be so held (two may lie within reach)
+    return min((in_way[w] for w in holders if w in in_way), default=None)
+
+
+@dataclass(frozen=True)
+class WaitOutside:
+    """A car that SUMO would hold inside the junction in another way's zone waits at its stop
+    line instead, if it still can stop there (:func:`held_in_the_way_m`; ``note = "wait
+    outside"``)."""
+
+    name: str = "wait outside"
+    acts_alone: ClassVar[bool] = False
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        entry = held_in_the_way_m(view)
+        if entry is None:
+            return
+        stop = _stop_within(view, entry)
+        if stop is None or stop >= draft.accel_mps2:
+            return
+        draft.accel_mps2 = max(stop, -view.max_decel_mps2)
+        draft.note = "wait outside"
+
+
 def _ego_leads_auto(view: EgoView, e: Encounter) -> bool:
     """The ``auto`` role's rule for one pair (as the Stackelberg controller applies it)."""
     if e.ego_major is not None and e.other_major is not None and e.ego_major != e.other_major:
@@ -827,6 +895,6 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
     k = next(n for n, r in enumerate(rules) if isinstance(r, FollowDiverging))
     rules[k] = FollowDivergingWithin(params)
-    rules += [KeepClear(), GiveWay(name),
+    rules += [KeepClear(), GiveWay(name), WaitOutside(),
               SafetyFilter(params, controller.role, name, options.safety)]
     return rules

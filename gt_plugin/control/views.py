@@ -73,6 +73,10 @@ class Encounter(NamedTuple):
     merges
         The two ways end on one lane (a merge; False where the stage does not know): past the
         point one follows the other.
+    ego_wait_m
+        The ego's centre to the place inside the junction where the world holds it while its own
+        link must give way (as ``other_wait_m``) [m]; NaN where its way has none, or the stage
+        does not know.
     """
 
     other_id: str
@@ -101,6 +105,7 @@ class Encounter(NamedTuple):
     other_wait_m: float = math.nan
     ego_seen: bool = True
     merges: bool = False
+    ego_wait_m: float = math.nan
 
 
 class MutualEncounter(NamedTuple):

@@ -67,6 +67,9 @@ class Meeting(NamedTuple):
         another vehicle on its lane, and only each lane's front approacher is indexed).
     merges
         The two ways end on one lane (a merge): past the point one follows the other.
+    ego_wait_m
+        The ego's centre to the internal junction on its own link (as ``other_wait_m``) [m]; NaN
+        where its link has none.
     """
 
     other_id: str
@@ -87,6 +90,7 @@ class Meeting(NamedTuple):
     other_wait_m: float = math.nan
     ego_seen: bool = True
     merges: bool = False
+    ego_wait_m: float = math.nan
 
 
 class Look(NamedTuple):
@@ -307,7 +311,7 @@ class LinkScene:
                                                                         olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
-                            mlink.to_lane == olink.to_lane)
+                            mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m)
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -267,7 +267,8 @@ def test_the_safe_policy_adds_its_rules_around_the_papers():
                      "inflate safety",
                      "within reach", "break deadlocks", "play the game",
                      "cruise at the desired speed", "hold", "limits",
-                     "follow diverging", "keep clear", "give way", "safety filter"]
+                     "follow diverging", "keep clear", "give way", "wait outside",
+                     "safety filter"]
 
 
 def test_driving_alone_the_safe_car_tracks_the_worlds_desired_speed_within_its_limits():
