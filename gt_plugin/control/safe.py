@@ -675,8 +675,11 @@ def held_in_the_way_m(view: EgoView) -> float | None:
 
     SUMO's junction model (which the ``safe`` cars drive inside) lets a car of a minor link into
     the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
-    right of way comes: one of SUMO's own drivers (SUMO's model ignores the game's cars for a game
-    car) whose conflict lies beyond that point, on a major link and moving, or already inside.
+    right of way comes (one whose conflict lies beyond that point, on a major link and moving, or
+    already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
+    for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
+    same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
+    rule's gains at 100% game vehicles, docs/traffic.md).
     On most links that place is clear of every other way; inside some clusters it lies in
     another way's zone (the lanes' own band), and a driver on that way hits the car held there
     (SUMO's own drivers collide so, docs/traffic.md). So while such a foe is in its view and some
@@ -696,9 +699,11 @@ def held_in_the_way_m(view: EgoView) -> float | None:
         entry = e.ego_entry_m - length / 2  # its front to the stop line
         if entry <= 0:
             continue
-        # SUMO holds a game car only for its own drivers (it ignores the game's types), and
-        # only for one that comes: one standing before the junction requests nothing
-        if e.other_keeps_rules and e.ego_distance_m > wait and not signal_separates(e) and (
+        # one with right of way that comes (one standing before the junction requests nothing
+        # of SUMO's model, nor takes its turn), or one already inside: SUMO holds the ego there
+        # for its own drivers; for a game car (SUMO's model ignores those for a game car) the
+        # ego's own give-way, game or filter may stop it at the same place
+        if e.ego_distance_m > wait and not signal_separates(e) and (
                 e.other_inside or (e.other_major is True and e.ego_major is False
                                    and e.other_speed_mps >= REST_SPEED_MPS)):
             holders.add(wait)

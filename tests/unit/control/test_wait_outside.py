@@ -67,8 +67,6 @@ def test_the_lanes_own_band_stands_in_for_the_footprint_where_longer():
     dict(d_me=WAIT - 0.5),  # its conflict lies before the internal junction: no hold there
     dict(ego_wait_m=math.nan),  # no internal junction on the ego's link
     dict(known=False),
-    dict(other_keeps_rules=False),  # a driver that ignores its foes requests nothing of SUMO's
-    dict(other_is_game=True, other_keeps_rules=False),  # SUMO ignores game cars for game cars
     dict(other_speed_mps=0.09),  # standing before the junction: it requests nothing
 ])
 def test_no_hold_without_a_foe_that_holds_the_car_at_that_place(kw):
@@ -81,6 +79,14 @@ def test_no_hold_without_a_foe_that_holds_the_car_at_that_place(kw):
     if "ego_wait_m" in kw:
         holder = holder._replace(ego_wait_m=kw["ego_wait_m"])
     assert held_in_the_way_m(_view(5.0, holder, way)) is None
+
+
+def test_a_game_car_or_a_driver_that_ignores_its_foes_holds_it_too():
+    # SUMO's model would not hold the ego for these, but its own give-way, game or filter may
+    # stop it at the same place
+    for kw in (dict(other_is_game=True, other_keeps_rules=False), dict(other_keeps_rules=False)):
+        got = held_in_the_way_m(_view(5.0, _holder(**kw), _enc("w", HELD)))
+        assert got == pytest.approx(ENTRY - L / 2), kw
 
 
 def test_a_foe_already_inside_holds_it_whatever_its_links_rank_and_speed():
