@@ -31,7 +31,7 @@ def time_to_cover_s(dist_m: float, speed_mps: float, accel_mps2: float,
     within [0, ``speed_cap_mps``]); inf if it never gets there (it stops first, or stands)."""
     if dist_m <= 0:
         return 0.0
-    v, a = speed_mps, accel_mps2
+    v, a = min(speed_mps, speed_cap_mps), accel_mps2  # the world holds it to the cap at once
     if a > 0:
         t_cap = (speed_cap_mps - v) / a if speed_cap_mps < math.inf else math.inf
         d_cap = v * t_cap + a * t_cap * t_cap / 2 if t_cap < math.inf else math.inf

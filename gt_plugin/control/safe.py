@@ -142,7 +142,8 @@ from gt_plugin.control.kinematics import stop_accel_mps2, stopping_distance_m, t
 from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, FollowDiverging,
                                       PlayGame, PolicyOptions, Rule, SelectPartners,
                                       WithinReach, cruises_alone, follow_accel, paper_rules)
-from gt_plugin.control.safety import (SafetyOptions, filter_command, in_the_others_way,
+from gt_plugin.control.safety import (COMFORT_DECEL_MPS2, SafetyOptions, filter_command,
+                                      in_the_others_way,
                                       standing_in_the_way, zone_cleared, zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
                                      signal_separates)
@@ -154,7 +155,6 @@ __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "wait
            "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me",
            "FollowDivergingWithin", "within_room", "WaitOutside", "held_in_the_way_m"]
 
-COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
 WAIT_SLACK_M = 0.1  # SUMO stops a vehicle POSITION_EPS (0.1 m) short of a lane's end
 
@@ -656,7 +656,9 @@ class GiveWay:
             clear_me = (view.length_m + e.other_width_m) / 2
             clear_other = (e.other_length_m + view.width_m) / 2
             t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
-            t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max)
+            cap = view.v_max_mps
+            t_me = time_to_cover_s(e.ego_distance_m + clear_me, min(view.speed_mps, cap), a_max,
+                                   cap)
             if t_other >= t_me + HEADWAY_S:
                 continue  # a gap it accepts
             stop = _stop_within(view, _give_way_room_m(e.ego_distance_m, view.length_m,

@@ -10,10 +10,12 @@ other if either
 
 (a) **the ego can still stop before its zone** after that step, braking at its full deceleration
     ``b``: it keeps the choice of yielding; or
-(b) **the ego clears its zone first**: going on at ``max(u, 0)`` it leaves the zone at least
-    ``headway_s`` before the earliest moment the other could enter its own, accelerating at the
-    bound ``a_other`` from the largest speed and nearest position its uncertainty allows (one at
-    rest no sooner than ``start_delay_s``, unless it does not guard the ego).
+(b) **the ego clears its zone first**: going on at ``max(u, 0)``, no faster than the world lets
+    it (``EgoView.v_max_mps``: in SUMO the lanes' limits times its speed factor, often far below
+    the approach's on a turn), it leaves the zone at least ``headway_s`` before the earliest
+    moment the other could enter its own, accelerating at the bound ``a_other`` from the largest
+    speed and nearest position its uncertainty allows (one at rest no sooner than
+    ``start_delay_s``, unless it does not guard the ego).
 
 Against several, (b) binds beyond its own zone: going on through a zone it can no longer stop
 before, the ego cannot stop in between either, so every other zone that begins before it could
@@ -26,9 +28,15 @@ takes, of the candidate commands (the game's actions, at the vehicle's limits), 
 closest to the game's; if none is safe, full braking while that still stops the ego's footprint
 short of the other's path, or while it stands where it is across nobody's path (or across only
 the paths of others that stand too, while one moves), or while, not yet
-in its zones, it is the second to arrive at each it cannot stop before; else the command that
-leaves the zones soonest (it is committed: going through is safer than stopping across the path).
-Decisions it changes carry ``note = "filter"``.
+in its zones, it is the second to arrive at each it cannot stop before, or while, moving, it can
+still stop short of the lanes' own band of every zone it is inside by the straight-line figure
+(and before every other zone: a shallow merge's straight-line zone begins long before the lanes
+come near); else the safe command closest to the game's against every zone but those of SUMO's
+drivers that can still stop comfortably before theirs (SUMO's drivers brake for a car in the
+junction ahead: inside one's zone, with another's car coming sooner, leaving soonest met the
+sooner; moving only: at rest it leaves soonest, as before); else the command that leaves the
+zones soonest (it is committed: going through is
+safer than stopping across the path). Decisions it changes carry ``note = "filter"``.
 
 **What it guarantees, and under which assumptions.** Two vehicles that both run it never occupy
 their zones at once, because (b) cannot hold for both at the same time and (a) keeps a vehicle out
@@ -54,7 +62,7 @@ from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from gt_plugin.control.kinematics import stopping_distance_m, time_to_cover_s
-from gt_plugin.control.views import EgoView, Encounter, Uncertainty
+from gt_plugin.control.views import BAND_M, EgoView, Encounter, Uncertainty
 
 __all__ = ["SafetyOptions", "filter_command", "zone_clear_times", "zone_cleared", "zone_reach_m",
            "footprint_half_m", "standing_in_the_way", "in_the_others_way", "MIN_SIN"]
@@ -80,6 +88,7 @@ class SafetyOptions:
     start_delay_s: float = 0.5
 
 
+COMFORT_DECEL_MPS2 = 4.5  # world units: SUMO's default vType decel, what its drivers brake with
 MIN_SIN = math.sin(math.radians(3.0))  # paths meeting at under 3 degrees: treated as at 3
 
 
@@ -190,6 +199,7 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
     no way out)."""
     v1 = max(view.speed_mps + unc.own_speed_mps + u * dt, 0.0)  # the fastest it may then be
     v1_low = max(view.speed_mps - unc.own_speed_mps + u * dt, 0.0)  # ... and the slowest
+    cap = view.v_max_mps  # the world holds it to this however it is commanded (SUMO's limits)
     lag = view.brake_delay_s  # its drivetrain answers a throttle no sooner than a brake
     stop = _stop_m(view, v1, dt, b)
     # (a): after this step, full braking still stops it before the zone; a zone the other
@@ -213,10 +223,12 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
     worst = math.inf
     ok = True
     for _, to_exit, t_in, _ in late:
-        # (b): going on at max(u, 0) from its slowest speed it leaves before the other comes in
-        rest = to_exit - v1_low * (dt + lag)
-        t_out = dt + lag + time_to_cover_s(rest, v1_low, max(u, 0.0)) if rest > 0 else \
-            (to_exit / v1_low if v1_low > 0 else math.inf)
+        # (b): going on at max(u, 0) from its slowest speed, no faster than the world lets it, it
+        # leaves before the other comes in
+        v_lo = min(v1_low, cap)
+        rest = to_exit - v_lo * (dt + lag)
+        t_out = dt + lag + time_to_cover_s(rest, v_lo, max(u, 0.0), cap) if rest > 0 else \
+            (to_exit / v_lo if v_lo > 0 else math.inf)
         margin = t_in - t_out - options.headway_s
         worst = min(worst, margin)
         if margin < 0:
@@ -253,10 +265,11 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         Vehicles that may start at once from rest (see :func:`zone_clear_times`).
     """
     unc = view.uncertainty
-    zones = [zone_clear_times(view, e, a_max, options, unc, e.other_id in static,
-                              e.other_id in prompt)
-             for e in encounters if e.known and not zone_cleared(view, e)]
-    zones = [z for z in zones if z[3] > 0]  # the other has left its zone: nothing to keep
+    kept = [(zone_clear_times(view, e, a_max, options, unc, e.other_id in static,
+                              e.other_id in prompt), e)
+            for e in encounters if e.known and not zone_cleared(view, e)]
+    kept = [(z, e) for z, e in kept if z[3] > 0]  # the other has left its zone: nothing to keep
+    zones = [z for z, _ in kept]
     if not zones:
         return accel_mps2, False
     b = min(b_max, view.brake_decel_mps2)  # what its drivetrain realises of a full brake
@@ -296,7 +309,60 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         return lo, True
     if _comes_second(v, zones, stop):
         return lo, True
+    # moving, where the lanes' own band is measured: the straight-line figure may start a
+    # shallow crossing's zone long before the two ways come near (an 8-degree merge's 15.7 m
+    # against its band's 7.5, arterial4x4_unsig); inside such zones already, braking that stops
+    # it before their bands (and before every other zone) keeps it out of the others' way, where
+    # leaving soonest would drive it into the merge. A zone not yet entered keeps the pair rule
+    # above (of two cars that cannot stop before it, the second brakes)
+    if v >= 0.1 and all(_band_entry_m(view, e, options, unc) - stop > 0 if z[0] <= 0 else
+                        z[0] + options.clearance_m + unc.own_position_m - stop > 0
+                        for z, e in kept):
+        return lo, True
+    # moving, safe against the others but drivers of SUMO's that come late: such a driver can stop
+    # comfortably before its zone, and SUMO's drivers brake for a car in the junction ahead of
+    # them (the ego inside one's zone, another's coming sooner: leaving soonest met the sooner)
+    soonest = [z for z, e in kept if not _can_wait_for_me(view, e, options, unc)]
+    if v >= 0.1 and 0 < len(soonest) < len(zones):
+        for c in cands:
+            if _safe(view, c, soonest, dt, b, options, unc)[0]:
+                return c, True
     return best, True
+
+
+def _band_entry_m(view: EgoView, e: Encounter, options: SafetyOptions,
+                  unc: Uncertainty) -> float:
+    """The ego's distance to where its footprint may first overlap the other's way: the lanes'
+    own band where measured (its start, less half the ego's length; the band holds centrelines
+    within ``BAND_M``, so two footprints wider than that together reach farther, by the excess
+    over the crossing's sine), else the zone's entry; inflated as the zone is, and no farther
+    than the stop line toward a driver of the world (as the zone's entry)."""
+    if e.ego_band_m is None:
+        me_in, _ = zone_reach_m(view.length_m, view.width_m, e.other_width_m,
+                                e.crossing_angle_rad, None)
+    else:
+        excess = max((view.width_m + e.other_width_m) / 2 - BAND_M, 0.0)
+        me_in = e.ego_band_m[0] + view.length_m / 2 + excess / max(
+            abs(math.sin(e.crossing_angle_rad)), MIN_SIN)
+    grow = options.clearance_m + unc.own_position_m
+    entry = e.ego_distance_m - me_in - grow
+    if e.other_keeps_rules and not e.ego_inside and e.ego_entry_m is not None:
+        entry = min(entry, e.ego_entry_m - view.length_m / 2 - grow)
+    return entry
+
+
+def _can_wait_for_me(view: EgoView, e: Encounter, options: SafetyOptions,
+                     unc: Uncertainty) -> bool:
+    """One of SUMO's drivers (it keeps the rules) that can still stop before its zone (inflated
+    as the filter's), braking at the comfortable ``COMFORT_DECEL_MPS2`` after a step."""
+    if not e.other_keeps_rules:
+        return False
+    o_in, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                           e.crossing_angle_rad, e.other_band_m)
+    v = e.other_speed_mps + unc.other_speed_mps
+    to_zone = e.other_distance_m - unc.other_position_m - v * unc.latency_s - o_in \
+        - options.clearance_m
+    return to_zone - stopping_distance_m(v, COMFORT_DECEL_MPS2, 0.1) > 0
 
 
 def _comes_second(v_mps: float, zones: Sequence[tuple[float, float, float, float]],

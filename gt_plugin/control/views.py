@@ -16,6 +16,7 @@ __all__ = ["Encounter", "MutualEncounter", "Uncertainty", "EXACT", "EgoView", "D
 
 RED_STATES = frozenset("ru")  # SUMO link states that stop a vehicle at its light (red, red-yellow)
 REST_SPEED_MPS = 0.1  # world units: below this a vehicle stands still (SUMO's "halting" speed)
+BAND_M = 2.0  # [m] a band holds centrelines closer than this: two 1.8 m wide cars may touch
 
 
 class Encounter(NamedTuple):
@@ -186,6 +187,11 @@ class EgoView(NamedTuple):
     diverging_speed_mps
         The speed of the vehicle ``diverging_gap_m`` is measured to [m/s]; NaN if none. The
         paper policy ignores it.
+    v_max_mps
+        The fastest the world lets it drive from here through the junctions within its reach
+        [m/s] (SUMO caps a commanded speed at the lane's limit times the vehicle's speed factor:
+        a turn's internal lane is often far slower than the approach); inf where none binds.
+        The paper policy ignores it.
     """
 
     vehicle_id: str
@@ -206,6 +212,7 @@ class EgoView(NamedTuple):
     brake_delay_s: float = 0.0
     brake_decel_mps2: float = math.inf
     diverging_speed_mps: float = math.nan
+    v_max_mps: float = math.inf
 
 
 class Decision(NamedTuple):

@@ -19,13 +19,16 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Iterator, Mapping, NamedTuple, Protocol, Sequence
 
+# BAND_M: centrelines closer than this are a band (two 1.8 m wide cars may touch); defined
+# beside the encounter's bands, in the control layer (which geometry may import), so the filter
+# and the measure read one value
+from gt_plugin.control.views import BAND_M
 from gt_plugin.geometry.paths import Conflict, LaneSource, Path, find_conflict, lane_path
 
 __all__ = ["LinkSource", "Link", "Passage", "junction_of", "LinkTable", "Occupant",
            "JunctionIndex", "passages_ahead", "APART_M", "BAND_M"]
 
 APART_M = 2.5  # [m] two paths this far apart leave room for two cars side by side
-BAND_M = 2.0  # [m] centrelines closer than this: two cars' footprints (1.8 m wide) may touch
 BAND_LOOKBACK_M = 30.0  # [m] how far before a chain the bands are measured
 
 

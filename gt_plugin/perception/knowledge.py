@@ -128,6 +128,9 @@ class EgoKnowledge(NamedTuple):
         Its desired speed from the world, if its parameters ask for it (else None).
     reach_m
         How far ahead it looks for junctions [m] (inf: every junction of its path).
+    v_max_mps
+        The fastest the world lets it drive from here through the junctions within its reach
+        [m/s] (SUMO: the lowest lane limit times its speed factor); inf where none binds.
     """
 
     vehicle_id: str
@@ -144,3 +147,4 @@ class EgoKnowledge(NamedTuple):
     brake_decel_mps2: float = math.inf
     v_desired_mps: float | None = None
     reach_m: float = math.inf
+    v_max_mps: float = math.inf

@@ -91,4 +91,5 @@ def view_of(scene: Scene, ego: EgoKnowledge, scale: float, time_s: float,
                    look.exit_room_m if knows.exit_room else math.inf,  # exit_room
                    look.diverging_gap_m if knows.approach_lane else math.inf,  # diverging_gap
                    uncertainty, ego.brake_delay_s, ego.brake_decel_mps2,
-                   look.diverging_speed_mps if knows.approach_lane else math.nan)
+                   look.diverging_speed_mps if knows.approach_lane else math.nan,
+                   ego.v_max_mps)

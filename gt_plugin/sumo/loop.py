@@ -288,15 +288,21 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 if pas.s_start_m >= front:
                     to_stop = pas.s_start_m - front
                     break
+            ways = [me.lane_id]  # the lanes it drives on through the junctions within reach
+            for pas in passages[gid]:
+                if pas.s_start_m - h.s_m > h.reach_m:
+                    break
+                ways += (pas.link.from_lane, *pas.link.chain, pas.link.to_lane)
             share.on_lane(gid, me.lane_id,
                           committed_to_link(to_stop, me.speed_mps, g.max_decel_mps2, dt))
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
             # positional, in EgoKnowledge's order (the hot path): id, s, v, footprint, limits,
-            # lane, its bounds (exact), braking (as commanded), desired speed, reach
+            # lane, its bounds (exact), braking (as commanded), desired speed, reach, top speed
             view = view_of(scene, EgoKnowledge(gid, h.s_m, me.speed_mps, me.length_m,
                                                me.width_m, g.max_accel_mps2, g.max_decel_mps2,
                                                me.lane_id, 0.0, 0.0, 0.0, math.inf, v_des,
-                                               h.reach_m), scale, t)
+                                               h.reach_m, world.speed_cap_mps(gid, ways)),
+                            scale, t)
             t_view = clock_ns()
             d = g.policy.decide(view)
             t_decided = clock_ns()

@@ -15,7 +15,7 @@ import sys
 import tempfile
 import warnings
 from pathlib import Path
-from typing import Callable, Iterator, NamedTuple, Sequence
+from typing import Callable, Iterable, Iterator, NamedTuple, Sequence
 
 __all__ = ["SumoStartError", "GuiUnavailableError", "VehicleObservation", "SumoWorld",
            "sumo_binary_env", "has_display", "SPEED_MODE", "SIGNAL_STATES"]
@@ -251,6 +251,8 @@ class SumoWorld:
             raise SumoStartError(reason) from None
         self._types: dict[str, tuple[float, float, float, float]] = {}
         self._vehicle_types: dict[str, tuple[float, float, float, float]] = {}
+        self._speed_limits: dict[str, tuple[float, float]] = {}  # vehicle: (factor, max speed)
+        self._lane_speeds: dict[str, float] = {}
         self._lane_cache: dict[str, tuple] = {}
         self._edge_lanes: dict[str, tuple[str, ...]] = {}  # a network's lanes do not change
         self._keeps: dict[str, bool] = {}
@@ -416,6 +418,7 @@ class SumoWorld:
         self._ls.vehicle.setType(vehicle_id, type_id)
         self._ls.vehicle.setSpeedFactor(vehicle_id, factor)
         self._vehicle_types.pop(vehicle_id, None)
+        self._speed_limits.pop(vehicle_id, None)
         self._poses.pop(vehicle_id, None)  # a new length moves the centre
 
     def take_control(self, vehicle_id: str, speed_mode: int = SPEED_MODE) -> None:
@@ -428,6 +431,23 @@ class SumoWorld:
 
     def set_lane_change_mode(self, vehicle_id: str, mode: int) -> None:
         self._ls.vehicle.setLaneChangeMode(vehicle_id, mode)
+
+    def speed_cap_mps(self, vehicle_id: str, lanes: Iterable[str]) -> float:
+        """The fastest SUMO lets the vehicle drive on any of ``lanes`` [m/s]: the lowest lane
+        limit times its speed factor, or its type's top speed if lower (both read once per
+        vehicle, the limits once per lane); inf for no lane."""
+        f = self._speed_limits.get(vehicle_id)
+        if f is None:
+            v = self._ls.vehicle
+            f = self._speed_limits[vehicle_id] = (v.getSpeedFactor(vehicle_id),
+                                                  v.getMaxSpeed(vehicle_id))
+        speeds, lowest = self._lane_speeds, math.inf
+        for lane in lanes:
+            m = speeds.get(lane)
+            if m is None:
+                m = speeds[lane] = self._ls.lane.getMaxSpeed(lane)
+            lowest = min(lowest, m)
+        return min(lowest * f[0], f[1]) if lowest < math.inf else math.inf
 
     def allowed_speed(self, vehicle_id: str) -> float:
         """The vehicle's lane's speed limit times its speed factor [m/s] (SUMO's desired speed)."""
