@@ -143,8 +143,8 @@ from gt_plugin.control.policy import (PARTNER, RESOLUTION_DIGITS, Draft, FollowD
                                       PlayGame, PolicyOptions, Rule, SelectPartners,
                                       WithinReach, cruises_alone, follow_accel, paper_rules)
 from gt_plugin.control.safety import (COMFORT_DECEL_MPS2, SafetyOptions, filter_command,
-                                      in_the_others_way,
-                                      standing_in_the_way, zone_cleared, zone_reach_m)
+                                      in_the_others_way, standing_in_the_way, zone_cleared,
+                                      zone_reach_m)
 from gt_plugin.control.views import (REST_SPEED_MPS, EgoView, Encounter, cleared,
                                      signal_separates)
 from gt_plugin.game import GameParams
@@ -656,9 +656,8 @@ class GiveWay:
             clear_me = (view.length_m + e.other_width_m) / 2
             clear_other = (e.other_length_m + view.width_m) / 2
             t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
-            cap = view.v_max_mps
-            t_me = time_to_cover_s(e.ego_distance_m + clear_me, min(view.speed_mps, cap), a_max,
-                                   cap)
+            t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max,
+                                   view.v_max_mps)
             if t_other >= t_me + HEADWAY_S:
                 continue  # a gap it accepts
             stop = _stop_within(view, _give_way_room_m(e.ego_distance_m, view.length_m,

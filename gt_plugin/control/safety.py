@@ -35,8 +35,8 @@ come near); else the safe command closest to the game's against every zone but t
 drivers that can still stop comfortably before theirs (SUMO's drivers brake for a car in the
 junction ahead: inside one's zone, with another's car coming sooner, leaving soonest met the
 sooner; moving only: at rest it leaves soonest, as before); else the command that leaves the
-zones soonest (it is committed: going through is
-safer than stopping across the path). Decisions it changes carry ``note = "filter"``.
+zones soonest (it is committed: going through is safer than stopping across the path).
+Decisions it changes carry ``note = "filter"``.
 
 **What it guarantees, and under which assumptions.** Two vehicles that both run it never occupy
 their zones at once, because (b) cannot hold for both at the same time and (a) keeps a vehicle out
@@ -322,11 +322,12 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     # moving, safe against the others but drivers of SUMO's that come late: such a driver can stop
     # comfortably before its zone, and SUMO's drivers brake for a car in the junction ahead of
     # them (the ego inside one's zone, another's coming sooner: leaving soonest met the sooner)
-    soonest = [z for z, e in kept if not _can_wait_for_me(view, e, options, unc)]
-    if v >= 0.1 and 0 < len(soonest) < len(zones):
-        for c in cands:
-            if _safe(view, c, soonest, dt, b, options, unc)[0]:
-                return c, True
+    if v >= 0.1:
+        soonest = [z for z, e in kept if not _can_wait_for_me(view, e, dt, options, unc)]
+        if 0 < len(soonest) < len(zones):
+            for c in cands:
+                if _safe(view, c, soonest, dt, b, options, unc)[0]:
+                    return c, True
     return best, True
 
 
@@ -351,10 +352,10 @@ def _band_entry_m(view: EgoView, e: Encounter, options: SafetyOptions,
     return entry
 
 
-def _can_wait_for_me(view: EgoView, e: Encounter, options: SafetyOptions,
+def _can_wait_for_me(view: EgoView, e: Encounter, dt: float, options: SafetyOptions,
                      unc: Uncertainty) -> bool:
     """One of SUMO's drivers (it keeps the rules) that can still stop before its zone (inflated
-    as the filter's), braking at the comfortable ``COMFORT_DECEL_MPS2`` after a step."""
+    as the filter's), braking at the comfortable ``COMFORT_DECEL_MPS2`` after a step of ``dt``."""
     if not e.other_keeps_rules:
         return False
     o_in, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
@@ -362,7 +363,7 @@ def _can_wait_for_me(view: EgoView, e: Encounter, options: SafetyOptions,
     v = e.other_speed_mps + unc.other_speed_mps
     to_zone = e.other_distance_m - unc.other_position_m - v * unc.latency_s - o_in \
         - options.clearance_m
-    return to_zone - stopping_distance_m(v, COMFORT_DECEL_MPS2, 0.1) > 0
+    return to_zone - stopping_distance_m(v, COMFORT_DECEL_MPS2, dt) > 0
 
 
 def _comes_second(v_mps: float, zones: Sequence[tuple[float, float, float, float]],

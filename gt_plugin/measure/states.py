@@ -43,7 +43,8 @@ DECISION_STATES: Final = (FREE, GOING, YIELDING, STALLED, DEADLOCK_BREAKING)
 # (LivenessOptions.wait_s), after which it would break the deadlock
 STALL_S: Final = 1.0
 
-_WAITS: Final = frozenset({"yield", "give way", "keep clear", "wait outside"})  # notes of a rule that waits
+# the notes of a rule that waits
+_WAITS: Final = frozenset({"yield", "give way", "keep clear", "wait outside"})
 _PRIORITY: Final = "priority"
 # every note a policy's rules write (a test reads the rules for them); another is still engaged
 KNOWN_NOTES: Final = frozenset({"", _PRIORITY, "filter"}) | _WAITS

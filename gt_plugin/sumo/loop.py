@@ -282,17 +282,19 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 t0 = clock()
             me = obs[gid]
             h = here[gid]
+            # its front to the next stop line ahead of it, and the lanes it drives on through
+            # the junctions within reach (their limits cap its speed), in one walk
             front = h.s_m + me.length_m / 2
             to_stop = math.inf
+            ways = [me.lane_id]
             for pas in passages[gid]:
-                if pas.s_start_m >= front:
+                within = pas.s_start_m - h.s_m <= h.reach_m
+                if within:
+                    ways += (pas.link.from_lane, *pas.link.chain, pas.link.to_lane)
+                if to_stop == math.inf and pas.s_start_m >= front:
                     to_stop = pas.s_start_m - front
+                if not within and to_stop < math.inf:
                     break
-            ways = [me.lane_id]  # the lanes it drives on through the junctions within reach
-            for pas in passages[gid]:
-                if pas.s_start_m - h.s_m > h.reach_m:
-                    break
-                ways += (pas.link.from_lane, *pas.link.chain, pas.link.to_lane)
             share.on_lane(gid, me.lane_id,
                           committed_to_link(to_stop, me.speed_mps, g.max_decel_mps2, dt))
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None

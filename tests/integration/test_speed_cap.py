@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import libsumo
+
 from gt_plugin.data import shipped_demo
 from gt_plugin.sumo.world import SumoWorld, sumo_binary_env
 
@@ -17,6 +19,7 @@ def test_sumo_holds_a_vehicle_commanded_faster_to_its_lanes_limit_times_its_spee
             world.step()
         vid = world.vehicle_ids()[0]
         world.take_control(vid)
+        libsumo.vehicle.setSpeedFactor(vid, 0.5)  # below its type's 8 m/s: the cap must count it
         seen = []
         for _ in range(60):
             lane = world.observe(vid, poses=False).lane_id

@@ -159,3 +159,20 @@ def test_give_way_counts_the_worlds_top_speed():
 
     assert cmd(free) == A_MAX
     assert cmd(free._replace(v_max_mps=6.35)) < 0
+
+
+def test_give_way_keeps_the_stop_for_one_driver_whatever_the_others_gap():
+    """The stop one driver with right of way asks for is kept when a later encounter's gap is
+    accepted (603f5de reset give-way's running cap there, and let the first go unheeded)."""
+    from gt_plugin.control.safe import GiveWay
+    from gt_plugin.control.policy import Draft
+
+    near = _driver("near", 16.0, 3.5 + 1.0 * 10.0, 10.0)._replace(other_major=True,
+                                                                  ego_major=False)
+    far = _driver("far", 16.0, 3.5 + 30.0 * 10.0, 10.0)._replace(other_major=True,
+                                                                 ego_major=False)
+    for order in ((near, far), (far, near)):
+        d = Draft()
+        d.accel_mps2 = A_MAX
+        GiveWay().apply(_view(6.0, *order), d)
+        assert d.accel_mps2 < 0 and d.note == "give way", [e.other_id for e in order]
