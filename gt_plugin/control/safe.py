@@ -65,8 +65,12 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 - one that has right of way over it (its link major and the ego's minor, or inside the junction
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
-  (``note = "give way"``). A driver told to ignore its foes (``jmIgnoreFoeProb``) keeps no rule:
-  it stays a player of the game, as the paper's obstacles are;
+  (``note = "give way"``). Not for one inside on a minor link that SUMO holds at its internal
+  junction clear of the ego's way (above: it yields), nor for one that at its speed leaves the
+  ego's way, plus ``HEADWAY_S``, before the ego could enter it, while the ego can still stop
+  comfortably should it not (it passes first, as SUMO's drivers let it; never at a merge). A
+  driver told to ignore its foes (``jmIgnoreFoeProb``) keeps no rule: it stays a player of the
+  game, as the paper's obstacles are;
 - where SUMO's junction model would let the ego in and hold it at its own link's internal
   junction, and that place lies in another way's zone (inside some clusters it does: SUMO's own
   drivers are hit there), the ego waits at its stop line instead while a foe that would hold it
@@ -78,7 +82,7 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 light, one on a green with priority (``G``) and the other on a permissive green (``g``, a turn
 across the oncoming stream), the light has settled who goes (:func:`signal_priority`): the one on
 ``g`` gives way as to one of the world's drivers (:class:`GiveWay`, inside the junction too), and
-the one on ``G`` counts on that while the other, not yet in the junction, can still stop
+the one on ``G`` counts on that while the other, in the junction or not yet, can still stop
 comfortably where its give-way stops it (it is no partner and its filter does not guard it);
 the one on ``g`` always guards (its filter never counts on the other deferring), so one filter
 still keeps them apart. Before this rule the pair played the game like any two, and the game
@@ -117,9 +121,9 @@ alone from what it observes; the waits they can create, and what resolves each:
   where SUMO resolves it for its own drivers (its priorities, its blockage timeouts); the game
   adds none toward a driver that keeps the rules (a driver that will give way is no partner).
 - *game vehicle for game vehicle at a light* (``G`` against ``g``): the turner waits for the one
-  on ``G``, never the other way while the turner is outside and can still stop, and its give-way
-  takes any gap before a vehicle on ``G`` that stands; a turner inside is a partner, settled as
-  any two game vehicles.
+  on ``G``, never the other way while the turner can still stop where its give-way stops it
+  (inside the junction too), and its give-way takes any gap before a vehicle on ``G`` that
+  stands; a turner that can no longer stop is a partner, settled as any two game vehicles.
 - *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
   (keep clear), as SUMO's drivers do not, so none stands inside one waiting for a queue beyond it.
 
@@ -311,7 +315,7 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     (docs/robustness.md, where the guarantee ends)."""
     if not e.other_is_game:
         return world_yields(view, e)
-    if e.other_inside or signal_priority(e, policy_name) is not True:
+    if signal_priority(e, policy_name) is not True:
         return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     # the turner's own give-way room, seen from the ego, less _stop_within's half metre
@@ -612,6 +616,25 @@ def _stop_within(view: EgoView, front_m: float) -> float | None:
     return None if a < -view.max_decel_mps2 else a
 
 
+def _clears_first(view: EgoView, e: Encounter, a_max_mps2: float, room_m: float) -> bool:
+    """The other, at its speed, leaves the ego's band (plus ``HEADWAY_S``) before the ego could
+    enter the other's, and the ego can still stop comfortably within ``room_m`` should it not:
+    no need to stop for it now (it passes first, as SUMO's drivers let it). Not for a merge,
+    where the other stays ahead on the ego's way."""
+    if e.merges or e.other_speed_mps < REST_SPEED_MPS:
+        return False
+    if stopping_distance_m(view.speed_mps, COMFORT_DECEL_MPS2) + 0.5 > room_m - 0.5:
+        return False
+    _, other_after = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                                  e.crossing_angle_rad, e.other_band_m)
+    me_before, _ = zone_reach_m(view.length_m, view.width_m, e.other_width_m,
+                                e.crossing_angle_rad, e.ego_band_m)
+    t_other_out = (e.other_distance_m + other_after) / e.other_speed_mps
+    t_me_in = time_to_cover_s(e.ego_distance_m - me_before, view.speed_mps, a_max_mps2,
+                              view.v_max_mps)
+    return t_other_out + HEADWAY_S <= t_me_in
+
+
 @dataclass(frozen=True)
 class GiveWay:
     """A world driver with right of way (its link major and the ego's minor, or inside the
@@ -619,7 +642,9 @@ class GiveWay:
     over the ego's permissive one (:func:`signal_priority`; inside the junction too), will not
     stop for the ego: while it would reach the conflict before the ego could have cleared it
     (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
-    (``note = "give way"``)."""
+    (``note = "give way"``). Not for a driver of the world inside on a minor link that will stop
+    at its internal junction clear of the ego's way (:func:`world_yields`), nor for one that
+    leaves the ego's way first (:func:`_clears_first`)."""
 
     policy_name: str = "safe"
     name: str = "give way"
@@ -653,6 +678,11 @@ class GiveWay:
                 if not ((e.other_major and not e.ego_major)
                         or (e.other_inside and not e.ego_inside)):
                     continue
+                if world_yields(view, e):
+                    # inside on a minor link, it stops at its internal junction clear of the
+                    # ego's way (a left turner waiting for the oncoming stream): SUMO's drivers
+                    # on the major link do not brake for it either
+                    continue
             clear_me = (view.length_m + e.other_width_m) / 2
             clear_other = (e.other_length_m + view.width_m) / 2
             t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
@@ -660,8 +690,10 @@ class GiveWay:
                                    view.v_max_mps)
             if t_other >= t_me + HEADWAY_S:
                 continue  # a gap it accepts
-            stop = _stop_within(view, _give_way_room_m(e.ego_distance_m, view.length_m,
-                                                       e.other_width_m))
+            room = _give_way_room_m(e.ego_distance_m, view.length_m, e.other_width_m)
+            if _clears_first(view, e, a_max, room):
+                continue
+            stop = _stop_within(view, room)
             if stop is not None:
                 cap = min(cap, stop)
         if cap >= draft.accel_mps2:

@@ -1,7 +1,7 @@
 """A light's right of way between two game vehicles of the ``safe`` policy (``safe.py``, "A
 light's right of way among game vehicles"): the one on a permissive green (``g``) gives way to
 the one on a green with priority (``G``), the one on ``G`` counts on it only while the other,
-outside the junction, can still stop comfortably, and the one on ``g`` always guards (world
+in the junction or not yet, can still stop comfortably, and the one on ``g`` always guards (world
 units: 4 m x 2 m cars, 10 world metres per QCar metre)."""
 
 from __future__ import annotations
@@ -61,10 +61,14 @@ def test_the_green_counts_on_a_permissive_turner_that_can_still_stop_comfortably
     # its half length and half a metre; it needs v^2 / (2 * 4.5) to stop, plus half a metre
     edge = (L + W) / 2 + L / 2 + 0.5 + v * v / (2 * COMFORT_DECEL_MPS2) + 0.5
     view = _view(10.0)
-    assert yields_to_me(view, _enc(20, edge + 0.01, v, "G", "g"), SAFE)
-    assert not yields_to_me(view, _enc(20, edge - 0.01, v, "G", "g"), SAFE)
-    for kw in ({"other_inside": True}, {"other_signal": "G"}, {"ego_signal": "g"},
-               {"other_policy": "paper"}):
+    # inside the junction too: its give-way stops it there as outside (a left turner waiting
+    # inside for a gap in the oncoming stream)
+    for inside in (False, True):
+        room = _enc(20, edge + 0.01, v, "G", "g")._replace(other_inside=inside)
+        no_room = _enc(20, edge - 0.01, v, "G", "g")._replace(other_inside=inside)
+        assert yields_to_me(view, room, SAFE), inside
+        assert not yields_to_me(view, no_room, SAFE), inside
+    for kw in ({"other_signal": "G"}, {"ego_signal": "g"}, {"other_policy": "paper"}):
         e = _enc(20, edge + 5.0, v, "G", "g")._replace(**kw)
         assert not yields_to_me(view, e, SAFE), kw
     draft = _draft(0.0, _enc(20, edge + 0.01, v, "G", "g"), _enc(20, edge - 0.01, v, "G", "g"))
@@ -112,5 +116,4 @@ def test_one_of_the_pair_always_guards(d_g: float, d_p: float, v_g: float, v_p: 
     assert not f_turner._defers_to_me(turner, turner_sees, a, b)
     assert not yields_to_me(turner, turner_sees, SAFE)
     if yields_to_me(green, green_sees, SAFE):
-        assert not inside
         assert d_p - (L + W) / 2 - L / 2 - 0.5 > v_p * v_p / (2 * COMFORT_DECEL_MPS2)
