@@ -66,9 +66,10 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
   (``note = "give way"``). Not for one inside on a minor link that SUMO holds at its internal
-  junction clear of the ego's way (above: it yields), nor for one that at its speed leaves the
-  ego's way, plus ``HEADWAY_S``, before the ego could enter it, while the ego can still stop
-  comfortably should it not (it passes first, as SUMO's drivers let it; never at a merge). A
+  junction clear of the ego's way (above: it yields), nor for one that, moving, at its speed
+  leaves the ego's way, plus ``HEADWAY_S``, before the ego could enter the other's, while the ego
+  can still stop comfortably after one more step should it stop there (it passes first, as
+  SUMO's drivers let it; never at a merge). A
   driver told to ignore its foes (``jmIgnoreFoeProb``) keeps no rule: it stays a player of the
   game, as the paper's obstacles are;
 - where SUMO's junction model would let the ego in and hold it at its own link's internal
@@ -616,22 +617,27 @@ def _stop_within(view: EgoView, front_m: float) -> float | None:
     return None if a < -view.max_decel_mps2 else a
 
 
-def _clears_first(view: EgoView, e: Encounter, a_max_mps2: float, room_m: float) -> bool:
-    """The other, at its speed, leaves the ego's band (plus ``HEADWAY_S``) before the ego could
-    enter the other's, and the ego can still stop comfortably within ``room_m`` should it not:
-    no need to stop for it now (it passes first, as SUMO's drivers let it). Not for a merge,
-    where the other stays ahead on the ego's way."""
+def _clears_first(view: EgoView, e: Encounter, a_max_mps2: float, room_m: float,
+                  accel_mps2: float, dt_s: float) -> bool:
+    """The other, moving, at its present speed leaves the ego's way (its zone's reach past the
+    point, plus ``HEADWAY_S``) before the ego could enter the other's way (at ``a_max_mps2``,
+    no top speed counted: the soonest it could), and after one step of ``accel_mps2`` the ego
+    can still stop within ``room_m`` (less half a metre, as :func:`_stop_within`) braking
+    comfortably (``COMFORT_DECEL_MPS2``, or its own braking if less) after its brake delay,
+    should the other stop in its way: no need to stop for it now (it passes first, as SUMO's
+    drivers let it). Not for a merge, where the other stays ahead on the ego's way."""
     if e.merges or e.other_speed_mps < REST_SPEED_MPS:
         return False
-    if stopping_distance_m(view.speed_mps, COMFORT_DECEL_MPS2) + 0.5 > room_m - 0.5:
+    b = min(COMFORT_DECEL_MPS2, view.max_decel_mps2, view.brake_decel_mps2)
+    v1 = max(view.speed_mps + accel_mps2 * dt_s, 0.0)
+    if not b > 0 or v1 * dt_s + stopping_distance_m(v1, b, view.brake_delay_s) > room_m - 0.5:
         return False
     _, other_after = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
                                   e.crossing_angle_rad, e.other_band_m)
     me_before, _ = zone_reach_m(view.length_m, view.width_m, e.other_width_m,
                                 e.crossing_angle_rad, e.ego_band_m)
     t_other_out = (e.other_distance_m + other_after) / e.other_speed_mps
-    t_me_in = time_to_cover_s(e.ego_distance_m - me_before, view.speed_mps, a_max_mps2,
-                              view.v_max_mps)
+    t_me_in = time_to_cover_s(e.ego_distance_m - me_before, view.speed_mps, a_max_mps2)
     return t_other_out + HEADWAY_S <= t_me_in
 
 
@@ -647,6 +653,7 @@ class GiveWay:
     leaves the ego's way first (:func:`_clears_first`)."""
 
     policy_name: str = "safe"
+    dt_s: float = GameParams.dt_s  # the control step [s] (the game's)
     name: str = "give way"
     acts_alone: ClassVar[bool] = False
 
@@ -691,7 +698,7 @@ class GiveWay:
             if t_other >= t_me + HEADWAY_S:
                 continue  # a gap it accepts
             room = _give_way_room_m(e.ego_distance_m, view.length_m, e.other_width_m)
-            if _clears_first(view, e, a_max, room):
+            if _clears_first(view, e, a_max, room, draft.accel_mps2, self.dt_s):
                 continue
             stop = _stop_within(view, room)
             if stop is not None:
@@ -933,6 +940,6 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
     k = next(n for n, r in enumerate(rules) if isinstance(r, FollowDiverging))
     rules[k] = FollowDivergingWithin(params)
-    rules += [KeepClear(), GiveWay(name), WaitOutside(),
+    rules += [KeepClear(), GiveWay(name, params.dt_s), WaitOutside(),
               SafetyFilter(params, controller.role, name, options.safety)]
     return rules

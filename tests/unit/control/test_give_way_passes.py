@@ -83,20 +83,40 @@ def test_a_driver_that_leaves_the_way_first_is_let_pass_without_stopping():
     assert d.note == "give way" and d.accel_mps2 < 0
 
 
-def test_it_still_stops_where_it_could_not_stop_comfortably_should_the_driver_stop():
+def _v_edge(room: float, b: float, accel: float = 1.0, dt: float = 0.1) -> float:
+    """The speed above which, after one step of ``accel``, the ego can no longer stop within
+    ``room`` less half a metre braking at ``b``: v1 dt + v1^2 / (2 b) = room - 0.5."""
+    c = room - 0.5
+    v1 = (-dt + math.sqrt(dt * dt + 4 * c / (2 * b))) / (2 / (2 * b))
+    return v1 - accel * dt
+
+
+@pytest.mark.parametrize("decel", [8.0, 4.5, 4.0])
+def test_it_still_stops_where_it_could_not_stop_comfortably_should_the_driver_stop(decel):
+    """Comfortably: at 4.5 m/s^2, or at its own braking if less (a bus's 4.0), after one more
+    step of the draft's command (+1 m/s^2 here)."""
     v_o, d_o = 8.0, 2.0
     d_me = 40.0
-    room = d_me - CLEAR - L / 2  # where give-way stops it, less half a metre each side below
-    v_edge = math.sqrt(2 * COMFORT_DECEL_MPS2 * (room - 1.0))
-    assert _give_way(_view(v_edge - 0.01, _major(d_o, v_o, d_me))).note == ""
-    # faster: it could still stop with its own 8 m/s^2, so it does (the driver arrives first)
-    d = _give_way(_view(v_edge + 0.01, _major(d_o, v_o, d_me)))
-    assert d.note == "give way" and d.accel_mps2 < -COMFORT_DECEL_MPS2 * 0.9
+    room = d_me - CLEAR - L / 2  # where give-way stops it
+    b = min(COMFORT_DECEL_MPS2, decel)
+    v_edge = _v_edge(room, b)
+    assert _give_way(_view(v_edge - 0.01, _major(d_o, v_o, d_me), decel=decel)).note == ""
+    d = _give_way(_view(v_edge + 0.01, _major(d_o, v_o, d_me), decel=decel))
+    # faster: it gives way, braking for the conflict while it still can
+    assert d.note == "give way" and d.accel_mps2 < 0
 
 
-@pytest.mark.parametrize("kw", [{"merges": True}, {"v_other": 0.05}])
-def test_a_merge_or_a_driver_at_rest_is_not_let_pass(kw: dict) -> None:
-    v_o = kw.pop("v_other", 8.0)
-    e = _major(2.0, v_o, 40.0, **kw)
+def test_the_soonest_entry_counts_no_top_speed():
+    """A car held to a lower top speed still enters as soon as its present speed takes it: the
+    driver that leaves after that is not let pass (SUMO slows it only gradually)."""
+    v_me, v_o, d_o = 12.0, 2.5, 2.0
+    e = _major(d_o, v_o, 32.0)
+    assert _give_way(_view(v_me, e)).note == "give way"
+    assert _give_way(_view(v_me, e)._replace(v_max_mps=6.0)).note == "give way"
+
+
+@pytest.mark.parametrize("case", ["merge", "at rest"])
+def test_a_merge_or_a_driver_at_rest_is_not_let_pass(case: str) -> None:
+    e = _major(2.0, 0.0 if case == "at rest" else 8.0, 40.0, merges=case == "merge")
     d = _give_way(_view(10.0, e))
-    assert d.note == "give way", kw
+    assert d.note == "give way", case
