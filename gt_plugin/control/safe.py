@@ -89,8 +89,20 @@ the one on ``g`` always guards (its filter never counts on the other deferring),
 still keeps them apart. Before this rule the pair played the game like any two, and the game
 gave the turner a share of the green the light gives the stream: on ingolstadt1 at 100% the
 through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs/traffic.md).
-At an unsignalised junction the game still settles major against minor (SUMO's priorities
-applied the same way among game vehicles were tried: docs/traffic.md, "tried").
+
+**The road's right of way among game vehicles.** Where neither link has a light and the network
+gives one right of way (a major link against a minor one, :func:`road_priority`), the car on the
+minor link, not yet in the junction, gives way to a game car of this policy coming on the major
+one as to one of SUMO's drivers (:class:`GiveWay`'s gap), but stops at its stop line, not just
+short of the conflict, and only where it can braking comfortably; one that cannot is a partner
+as before. Once it stands there, the major car's game leaves it out
+(:func:`waits_at_its_line`); the major car's filter still guards it as a car at rest that may
+start, so each side's filter guards as before and only the games change. Without this rule the
+symmetric game served a major road no faster than a minor one, and a minor car that the filter
+stopped just inside the junction stood nose-in across the major stream's turns
+(cologne1_unsig and ingolstadt1_unsig at 100%: 0.80 and 0.83 of SUMO's arrivals;
+docs/traffic.md). The two-sided versions tried before, where the major car also counted on the
+minor one in its filter, collided (docs/traffic.md, "tried").
 
 **Safety filter** (:mod:`gt_plugin.control.safety`), last, at the control rate: the command is
 kept only if the ego can still stop before every conflict zone, or clears it before the other
@@ -125,6 +137,11 @@ alone from what it observes; the waits they can create, and what resolves each:
   on ``G``, never the other way while the turner can still stop where its give-way stops it
   (inside the junction too), and its give-way takes any gap before a vehicle on ``G`` that
   stands; a turner that can no longer stop is a partner, settled as any two game vehicles.
+- *game vehicle for game vehicle by the road's right of way* (no light, major against minor):
+  the minor car waits at its line for the major one, never the other way while it still can
+  stop there comfortably; the major car does not wait for a minor one standing at its line (its
+  game leaves it out), and its give-way takes a gap it accepts; a minor car that can no longer
+  stop, or is inside already, is a partner, settled as any two game vehicles.
 - *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
   (keep clear), as SUMO's drivers do not, so none stands inside one waiting for a queue beyond it.
 
@@ -157,7 +174,8 @@ from gt_plugin.game import GameParams
 __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "waits_in_the_way",
            "WorldYields", "PredictReports", "InflateSafety", "BreakDeadlocks", "DeadlockMemory",
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
-           "WORLD_YIELDS", "STANDING", "CruiseAtDesired", "signal_priority", "yields_to_me",
+           "WORLD_YIELDS", "STANDING", "WAITS_AT_LINE", "road_priority",
+           "waits_at_its_line", "CruiseAtDesired", "signal_priority", "yields_to_me",
            "FollowDivergingWithin", "within_room", "WaitOutside", "held_in_the_way_m"]
 
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
@@ -165,6 +183,7 @@ WAIT_SLACK_M = 0.1  # SUMO stops a vehicle POSITION_EPS (0.1 m) short of a lane'
 
 WORLD_YIELDS = "world yields"  # a candidate's status: a driver of the world that will give way
 STANDING = "standing"  # ... a deadlock member that stands and yields by the shared rule
+WAITS_AT_LINE = "waits at its line"  # ... a minor game car held at its line by its give-way
 MERGED_AHEAD = "merged ahead"  # ... one ahead of the ego on the lane their ways merge into
 
 
@@ -300,6 +319,34 @@ def signal_priority(e: Encounter, policy_name: str) -> bool | None:
     return None
 
 
+def road_priority(e: Encounter, policy_name: str) -> bool | None:
+    """Between two game vehicles of one policy where no light controls either link: True where
+    the ego's link is major and the other's minor (the network's right of way), False the other
+    way round, None where it leaves the pair open (both major, both minor, a right of way the
+    stage does not know, a light on either link, one of the world's drivers, a vehicle of another
+    policy).
+
+    SUMO's junction model looks away between two game vehicles, so without this the pair settles
+    a priority junction by the symmetric game alone, which serves a major road no faster than a
+    minor one (docs/traffic.md)."""
+    if not (e.other_is_game and e.other_policy == policy_name) or e.ego_signal or e.other_signal:
+        return None
+    if e.ego_major is True and e.other_major is False:
+        return True
+    if e.ego_major is False and e.other_major is True:
+        return False
+    return None
+
+
+def waits_at_its_line(e: Encounter, policy_name: str) -> bool:
+    """A game vehicle of this policy on a minor link against the ego's major one
+    (:func:`road_priority`) that stands before its stop line: its :class:`GiveWay` holds it
+    there while the ego comes, so the ego's game leaves it out (its filter still guards it, as a
+    vehicle at rest that may start)."""
+    return (road_priority(e, policy_name) is True and not e.other_inside and not e.merges
+            and e.other_speed_mps < REST_SPEED_MPS)
+
+
 def _give_way_room_m(distance_m: float, length_m: float, other_width_m: float) -> float:
     """Where :class:`GiveWay` stops a car: its centre's distance to the conflict point less the
     clearance of the two footprints ((its length + the other's width) / 2) and its half length
@@ -355,7 +402,9 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
 @dataclass(frozen=True)
 class WorldYields:
     """One that will give way to the ego (:func:`yields_to_me`: a driver of the world by its
-    rules, a game vehicle on a permissive green by the light's) is no partner."""
+    rules, a game vehicle on a permissive green by the light's) is no partner; nor is a game
+    vehicle on a minor link that stands at its line for the ego on the major one
+    (:func:`waits_at_its_line`; the filter still guards it)."""
 
     policy_name: str = "safe"
     name: str = "the world yields"
@@ -363,8 +412,12 @@ class WorldYields:
 
     def apply(self, view: EgoView, draft: Draft) -> None:
         for c in draft.candidates:
-            if c.status == PARTNER and yields_to_me(view, c.seen, self.policy_name):
+            if c.status != PARTNER:
+                continue
+            if yields_to_me(view, c.seen, self.policy_name):
                 c.status = WORLD_YIELDS
+            elif waits_at_its_line(c.seen, self.policy_name):
+                c.status = WAITS_AT_LINE
 
 
 @dataclass(frozen=True)
@@ -641,6 +694,40 @@ def _clears_first(view: EgoView, e: Encounter, a_max_mps2: float, room_m: float,
     return t_other_out + HEADWAY_S <= t_me_in
 
 
+def _accepts_gap(view: EgoView, e: Encounter, a_max_mps2: float) -> bool:
+    """The other, at its present speed (0.1 m/s at least), reaches the conflict (its footprint
+    touching the ego's way) no sooner than ``HEADWAY_S`` after the ego, at ``a_max_mps2`` up to
+    its top speed, could have cleared it: a gap the ego accepts."""
+    clear_me = (view.length_m + e.other_width_m) / 2
+    clear_other = (e.other_length_m + view.width_m) / 2
+    t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
+    t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max_mps2,
+                           view.v_max_mps)
+    return t_other >= t_me + HEADWAY_S
+
+
+def _wait_at_line_m(view: EgoView, e: Encounter, a_max_mps2: float) -> float | None:
+    """Toward a game vehicle of this policy with right of way by the road (:func:`road_priority`
+    False), the command that stops the ego at its stop line (before the conflict where it has
+    none ahead), or None: it is inside already, the other stands or is merged ahead, the gap is
+    one it accepts (:func:`_accepts_gap`), or it cannot stop there braking comfortably
+    (``COMFORT_DECEL_MPS2``: then the game and the filter settle the pair, as before).
+
+    At the line, not before the conflict: a minor car that the game and the filter stop inside
+    the junction, just short of the zone, stands nose-in across the swept width of the major
+    stream's turns, and every major car then slows to pass it (cologne1_unsig at 100%: two
+    stood there 135 s, docs/traffic.md)."""
+    if e.ego_inside or e.other_speed_mps < REST_SPEED_MPS or merged_gap_m(view, e) is not None:
+        return None
+    if _accepts_gap(view, e, a_max_mps2):
+        return None
+    entry = e.ego_entry_m - view.length_m / 2 if e.ego_entry_m is not None else -1.0
+    room = entry if entry > 0 else _give_way_room_m(e.ego_distance_m, view.length_m,
+                                                     e.other_width_m)
+    stop = _stop_within(view, room)
+    return stop if stop is not None and stop >= -COMFORT_DECEL_MPS2 else None
+
+
 @dataclass(frozen=True)
 class GiveWay:
     """A world driver with right of way (its link major and the ego's minor, or inside the
@@ -650,7 +737,13 @@ class GiveWay:
     (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
     (``note = "give way"``). Not for a driver of the world inside on a minor link that will stop
     at its internal junction clear of the ego's way (:func:`world_yields`), nor for one that
-    leaves the ego's way first (:func:`_clears_first`)."""
+    leaves the ego's way first (:func:`_clears_first`).
+
+    And a game vehicle of this policy with right of way by the road where no light controls
+    either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,
+    the ego, not yet in the junction, stops at its stop line if it can braking comfortably
+    (:func:`_wait_at_line_m`); the other's game leaves it out once it stands there
+    (:func:`waits_at_its_line`), its filter does not."""
 
     policy_name: str = "safe"
     dt_s: float = GameParams.dt_s  # the control step [s] (the game's)
@@ -662,6 +755,11 @@ class GiveWay:
         a_max = min(view.max_accel_mps2, 10.0 * view.scale)
         for e in view.encounters:
             if not e.known or cleared(view, e):
+                continue
+            if road_priority(e, self.policy_name) is False:
+                stop = _wait_at_line_m(view, e, a_max)
+                if stop is not None:
+                    cap = min(cap, stop)
                 continue
             # a game vehicle on a permissive green gives way to one on a green, inside the
             # junction too (a left turner waits inside for a gap in the oncoming stream)
@@ -690,13 +788,8 @@ class GiveWay:
                     # ego's way (a left turner waiting for the oncoming stream): SUMO's drivers
                     # on the major link do not brake for it either
                     continue
-            clear_me = (view.length_m + e.other_width_m) / 2
-            clear_other = (e.other_length_m + view.width_m) / 2
-            t_other = max(e.other_distance_m - clear_other, 0.0) / max(e.other_speed_mps, 0.1)
-            t_me = time_to_cover_s(e.ego_distance_m + clear_me, view.speed_mps, a_max,
-                                   view.v_max_mps)
-            if t_other >= t_me + HEADWAY_S:
-                continue  # a gap it accepts
+            if _accepts_gap(view, e, a_max):
+                continue
             room = _give_way_room_m(e.ego_distance_m, view.length_m, e.other_width_m)
             if _clears_first(view, e, a_max, room, draft.accel_mps2, self.dt_s):
                 continue
