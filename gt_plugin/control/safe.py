@@ -92,17 +92,19 @@ through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs
 
 **The road's right of way among game vehicles.** Where neither link has a light and the network
 gives one right of way (a major link against a minor one, :func:`road_priority`), the car on the
-minor link, not yet in the junction, gives way to a game car of this policy coming on the major
-one as to one of SUMO's drivers (:class:`GiveWay`'s gap), but stops at its stop line, not just
-short of the conflict, and only where it can braking comfortably; one that cannot is a partner
-as before. Once it stands there, the major car's game leaves it out
-(:func:`waits_at_its_line`); the major car's filter still guards it as a car at rest that may
-start, so each side's filter guards as before and only the games change. Without this rule the
-symmetric game served a major road no faster than a minor one, and a minor car that the filter
-stopped just inside the junction stood nose-in across the major stream's turns
-(cologne1_unsig and ingolstadt1_unsig at 100%: 0.80 and 0.83 of SUMO's arrivals;
-docs/traffic.md). The two-sided versions tried before, where the major car also counted on the
-minor one in its filter, collided (docs/traffic.md, "tried").
+minor link, not yet in the junction, gives way to a game car of this policy that comes on the
+major one (:class:`GiveWay`'s gap test, without its exceptions for SUMO's drivers), stopping at
+its stop line, not just short of the conflict, and only where it can braking comfortably; one
+that cannot is a partner as before. Once it stands there and sees the major car, the major
+car's game leaves it out while the major car moves (:func:`waits_at_its_line`). The filters are
+untouched: whichever of the two guarded the other before still does, so only the games change.
+Without this rule the symmetric game served a major road no faster than a minor one, and a
+minor car that the filter stopped just inside the junction stood nose-in across the major
+stream's turns (cologne1_unsig and ingolstadt1_unsig at 100%: 0.80 and 0.83 of SUMO's arrivals
+over the survey's seeds; docs/traffic.md). The two-sided versions tried before, where the major
+car's filter also counted on the minor one, collided (docs/traffic.md, "tried"); the minor car
+has no impatience, so a dense major stream of game cars can keep it waiting, as SUMO's own
+drivers (whose impatience is 0 by default) would be.
 
 **Safety filter** (:mod:`gt_plugin.control.safety`), last, at the control rate: the command is
 kept only if the ego can still stop before every conflict zone, or clears it before the other
@@ -138,10 +140,11 @@ alone from what it observes; the waits they can create, and what resolves each:
   (inside the junction too), and its give-way takes any gap before a vehicle on ``G`` that
   stands; a turner that can no longer stop is a partner, settled as any two game vehicles.
 - *game vehicle for game vehicle by the road's right of way* (no light, major against minor):
-  the minor car waits at its line for the major one, never the other way while it still can
-  stop there comfortably; the major car does not wait for a minor one standing at its line (its
-  game leaves it out), and its give-way takes a gap it accepts; a minor car that can no longer
-  stop, or is inside already, is a partner, settled as any two game vehicles.
+  the minor car waits at its line only for a major one that moves, and takes a gap it accepts;
+  the major car's game, while it moves, leaves out a minor one standing at its line that sees it
+  (only its filter may slow it, as for any car at rest that may start); once both stand they are
+  partners and deadlock breaking settles them; a minor car that can no longer stop comfortably,
+  or is inside already, is a partner, settled as any two game vehicles.
 - *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
   (keep clear), as SUMO's drivers do not, so none stands inside one waiting for a queue beyond it.
 
@@ -329,7 +332,8 @@ def road_priority(e: Encounter, policy_name: str) -> bool | None:
     SUMO's junction model looks away between two game vehicles, so without this the pair settles
     a priority junction by the symmetric game alone, which serves a major road no faster than a
     minor one (docs/traffic.md)."""
-    if not (e.other_is_game and e.other_policy == policy_name) or e.ego_signal or e.other_signal:
+    if not (e.other_is_game and e.other_policy == policy_name) or e.other_keeps_rules \
+            or e.ego_signal or e.other_signal:
         return None
     if e.ego_major is True and e.other_major is False:
         return True
@@ -338,13 +342,17 @@ def road_priority(e: Encounter, policy_name: str) -> bool | None:
     return None
 
 
-def waits_at_its_line(e: Encounter, policy_name: str) -> bool:
+def waits_at_its_line(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """A game vehicle of this policy on a minor link against the ego's major one
-    (:func:`road_priority`) that stands before its stop line: its :class:`GiveWay` holds it
-    there while the ego comes, so the ego's game leaves it out (its filter still guards it, as a
-    vehicle at rest that may start)."""
+    (:func:`road_priority`) that stands before its stop line and sees the ego, while the ego
+    moves: its :class:`GiveWay` holds it there while the ego comes, so the ego's game leaves it
+    out. The filters are untouched (whichever of the two guarded the other before still does).
+    Not once the ego stands too: its give-way no longer holds the other (it waits only for a
+    major car that moves), so both are partners again and deadlock breaking settles them; nor
+    for one that does not see the ego, whose give-way knows nothing of it."""
     return (road_priority(e, policy_name) is True and not e.other_inside and not e.merges
-            and e.other_speed_mps < REST_SPEED_MPS)
+            and e.other_speed_mps < REST_SPEED_MPS and e.ego_seen
+            and view.speed_mps >= REST_SPEED_MPS)
 
 
 def _give_way_room_m(distance_m: float, length_m: float, other_width_m: float) -> float:
@@ -416,7 +424,7 @@ class WorldYields:
                 continue
             if yields_to_me(view, c.seen, self.policy_name):
                 c.status = WORLD_YIELDS
-            elif waits_at_its_line(c.seen, self.policy_name):
+            elif waits_at_its_line(view, c.seen, self.policy_name):
                 c.status = WAITS_AT_LINE
 
 
@@ -711,12 +719,14 @@ def _wait_at_line_m(view: EgoView, e: Encounter, a_max_mps2: float) -> float | N
     False), the command that stops the ego at its stop line (before the conflict where it has
     none ahead), or None: it is inside already, the other stands or is merged ahead, the gap is
     one it accepts (:func:`_accepts_gap`), or it cannot stop there braking comfortably
-    (``COMFORT_DECEL_MPS2``: then the game and the filter settle the pair, as before).
+    (``COMFORT_DECEL_MPS2``: then the game and the filter settle the pair, as before). Within
+    half a metre of the line (where :func:`_stop_within` keeps no room) the line itself is the
+    room.
 
     At the line, not before the conflict: a minor car that the game and the filter stop inside
     the junction, just short of the zone, stands nose-in across the swept width of the major
-    stream's turns, and every major car then slows to pass it (cologne1_unsig at 100%: two
-    stood there 135 s, docs/traffic.md)."""
+    stream's turns, and every major car then slows to pass it (cologne1_unsig at 100%, seed 2:
+    two stood there 135 s, docs/traffic.md)."""
     if e.ego_inside or e.other_speed_mps < REST_SPEED_MPS or merged_gap_m(view, e) is not None:
         return None
     if _accepts_gap(view, e, a_max_mps2):
@@ -725,6 +735,9 @@ def _wait_at_line_m(view: EgoView, e: Encounter, a_max_mps2: float) -> float | N
     room = entry if entry > 0 else _give_way_room_m(e.ego_distance_m, view.length_m,
                                                      e.other_width_m)
     stop = _stop_within(view, room)
+    if entry > 0 and (stop is None or room - 0.5 <= 0):
+        # its front within half a metre of the line: the line itself, not full braking
+        stop = stop_accel_mps2(view.speed_mps, entry)
     return stop if stop is not None and stop >= -COMFORT_DECEL_MPS2 else None
 
 
@@ -743,7 +756,7 @@ class GiveWay:
     either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,
     the ego, not yet in the junction, stops at its stop line if it can braking comfortably
     (:func:`_wait_at_line_m`); the other's game leaves it out once it stands there
-    (:func:`waits_at_its_line`), its filter does not."""
+    (:func:`waits_at_its_line`); the filters are untouched."""
 
     policy_name: str = "safe"
     dt_s: float = GameParams.dt_s  # the control step [s] (the game's)

@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 from gt_plugin.control import EgoView, Encounter
 from gt_plugin.control.kinematics import stop_accel_mps2
 from gt_plugin.control.policy import PARTNER, Candidate, Draft
-from gt_plugin.control.safe import (COMFORT_DECEL_MPS2, WAITS_AT_LINE, GiveWay, SafetyFilter,
-                                    WorldYields, road_priority, waits_at_its_line)
+from gt_plugin.control.safe import (COMFORT_DECEL_MPS2, STANDING, WAITS_AT_LINE, GiveWay,
+                                    SafetyFilter, WorldYields, road_priority,
+                                    waits_at_its_line)
 from gt_plugin.game import GameParams
 
 L, W = 5.0, 1.8
@@ -31,7 +32,7 @@ def _game(d_me: float, d_other: float, v_other: float, ego_major: bool | None,
           **kw) -> Encounter:
     """A ``safe`` game car; ``entry``: the ego's centre to its stop line [m]."""
     base = dict(ego_major=ego_major, other_major=other_major, other_is_game=True,
-                other_policy="safe", other_role="auto", ego_entry_m=entry)
+                other_policy="safe", other_role="", ego_entry_m=entry)
     base.update(kw)
     return Encounter(oid, d_me, d_other, v_other, math.pi / 2, L, W, **base)
 
@@ -109,33 +110,57 @@ def test_the_give_way_only_ever_lowers_the_command_within_the_cars_braking(
 
 def test_the_major_cars_game_leaves_out_a_minor_car_standing_at_its_line():
     standing = _game(15.0, 9.0, 0.0, True, False)
-    assert waits_at_its_line(standing, "safe")
-    for e in (_game(15.0, 9.0, 3.0, True, False),  # it moves
-              _game(15.0, 9.0, 0.0, True, False, other_inside=True),  # it is inside
-              _game(15.0, 9.0, 0.0, True, False, merges=True),  # a merge
-              _game(15.0, 9.0, 0.0, True, False, other_signal="g"),  # a light
-              _game(15.0, 9.0, 0.0, None, None)):  # no right of way known
-        assert not waits_at_its_line(e, "safe")
+    moving_ego = _view(10.0, standing)
+    assert waits_at_its_line(moving_ego, standing, "safe")
+    for view, e in ((moving_ego, _game(15.0, 9.0, 3.0, True, False)),  # it moves
+                    (moving_ego, _game(15.0, 9.0, 0.0, True, False, other_inside=True)),
+                    (moving_ego, _game(15.0, 9.0, 0.0, True, False, merges=True)),
+                    (moving_ego, _game(15.0, 9.0, 0.0, True, False, other_signal="g")),
+                    (moving_ego, _game(15.0, 9.0, 0.0, None, None)),  # no right of way known
+                    (moving_ego, _game(15.0, 9.0, 0.0, True, False, ego_seen=False)),
+                    (_view(0.0, standing), standing)):  # the ego stands too
+        assert not waits_at_its_line(view, e, "safe")
     d = Draft()
     d.candidates.append(Candidate(standing, None))
     d.candidates.append(Candidate(_game(15.0, 9.0, 3.0, True, False, oid="c"), None))
-    WorldYields("safe").apply(_view(10.0, standing), d)
+    WorldYields("safe").apply(moving_ego, d)
     assert [c.status for c in d.candidates] == [WAITS_AT_LINE, PARTNER]
 
 
-@settings(max_examples=200, deadline=None)
+def test_within_half_a_metre_of_its_line_it_stops_at_the_line_not_braking_fully():
+    # its front 0.3 m from the line at 0.6 m/s: 0.6 m/s^2 stops it there
+    v, front = 0.6, 0.3
+    e = _game(10.0, 15.0, 10.0, False, True, entry=front + L / 2)
+    d = _give_way(_view(v, e, decel=8.0))
+    assert d.note == "give way"
+    assert math.isclose(d.accel_mps2, stop_accel_mps2(v, front))
+    assert d.accel_mps2 >= -COMFORT_DECEL_MPS2
+
+
+def _filtered(e: Encounter, v: float, accel: float, status: str) -> tuple[float, str]:
+    d = Draft()
+    d.accel_mps2 = accel
+    d.candidates.append(Candidate(e, None, status))
+    SafetyFilter(GameParams(dt_s=0.1), "", "safe").apply(_view(v, e), d)
+    return d.accel_mps2, d.note
+
+
+def test_the_major_cars_filter_guards_a_minor_car_at_its_line():
+    # the major car 20 m from the point at 6 m/s, the minor one standing 5 m from it: the filter
+    # brakes the major car (the other may start), whether or not its game left the other out
+    e = _game(20.0, 5.0, 0.0, True, False)
+    assert waits_at_its_line(_view(6.0, e), e, "safe")
+    accel, note = _filtered(e, 6.0, 2.0, WAITS_AT_LINE)
+    assert note == "filter" and accel < 2.0
+    assert (accel, note) == _filtered(e, 6.0, 2.0, PARTNER)
+    # a deadlock member standing by the shared rule is another matter: guarded as static
+    assert _filtered(e, 6.0, 2.0, STANDING) != (accel, note)
+
+
+@settings(max_examples=300, deadline=None)
 @given(v=st.floats(0.0, 15.0), d_me=st.floats(0.0, 40.0), d_o=st.floats(3.5, 20.0),
        accel=st.floats(-4.0, 2.6))
-def test_the_major_cars_filter_guards_a_minor_car_at_its_line_as_a_partner(
+def test_the_filter_treats_one_waiting_at_its_line_as_a_partner(
         v: float, d_me: float, d_o: float, accel: float) -> None:
-    p = GameParams(dt_s=0.1)
     e = _game(d_me, d_o, 0.0, True, False)
-    view = _view(v, e)
-    out = []
-    for status in (PARTNER, WAITS_AT_LINE):
-        d = Draft()
-        d.accel_mps2 = accel
-        d.candidates.append(Candidate(e, None, status))
-        SafetyFilter(p, "auto", "safe").apply(view, d)
-        out.append((d.accel_mps2, d.note))
-    assert out[0] == out[1]
+    assert _filtered(e, v, accel, PARTNER) == _filtered(e, v, accel, WAITS_AT_LINE)
