@@ -1,11 +1,10 @@
 """Every vehicle a ``safe`` game vehicle on a priority junction: the minor road waits at its line
-for the major one, as SUMO's drivers do, and the major road no longer slows for a minor car that
-stands there (real libsumo, ingolstadt1 without its signals, full scale, 300 s).
+for the major one, as SUMO's drivers do, and the major road's game no longer waits for a minor car
+that stands there (real libsumo, ingolstadt1 without its signals, full scale, 300 s).
 
-Traced in docs/traffic.md: before this rule the game settled major against minor alone; minor cars
-that the filter stopped just short of the conflict stood inside the junction, nose-in across the
-major stream's turns, and the whole run reached 0.79 of SUMO's own arrivals on the same demand
-(seed 0: 103 of 130).
+docs/traffic.md ("What 1c5666d and 6c3d34b changed"): before this rule the game settled major
+against minor alone, and this run (seed 0) reached 103 of SUMO's own 130 arrivals on the same
+demand (0.79; 0.83 over the survey's three seeds).
 """
 
 from __future__ import annotations
