@@ -344,15 +344,25 @@ def road_priority(e: Encounter, policy_name: str) -> bool | None:
 
 def waits_at_its_line(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """A game vehicle of this policy on a minor link against the ego's major one
-    (:func:`road_priority`) that stands before its stop line and sees the ego, while the ego
-    moves: its :class:`GiveWay` holds it there while the ego comes, so the ego's game leaves it
-    out. The filters are untouched (whichever of the two guarded the other before still does).
-    Not once the ego stands too: its give-way no longer holds the other (it waits only for a
-    major car that moves), so both are partners again and deadlock breaking settles them; nor
-    for one that does not see the ego, whose give-way knows nothing of it."""
-    return (road_priority(e, policy_name) is True and not e.other_inside and not e.merges
-            and e.other_speed_mps < REST_SPEED_MPS and e.ego_seen
-            and view.speed_mps >= REST_SPEED_MPS)
+    (:func:`road_priority`), not yet in the junction, that sees the ego and stands, or can still
+    stop comfortably before the ego's way (as :func:`yields_to_me` asks of a turner on a
+    permissive green), while the ego moves: its :class:`GiveWay` stops it at its line while the
+    ego comes, so the ego's game leaves it out. The filters are untouched (whichever of the two
+    guarded the other before still does). Not once the ego stands too: its give-way no longer
+    holds the other (it waits only for a major car that moves), so both are partners again and
+    deadlock breaking settles them; nor for one that does not see the ego, whose give-way knows
+    nothing of it. (Counting only on one that stands kept the major cars' games playing with a
+    minor car creeping to its line, and four cars arriving together on the shipped
+    intersection stood for a second inside it.)"""
+    if not (road_priority(e, policy_name) is True and not e.other_inside and not e.merges
+            and e.ego_seen and view.speed_mps >= REST_SPEED_MPS):
+        return False
+    if e.other_speed_mps < REST_SPEED_MPS:
+        return True
+    stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
+    # its own give-way room, seen from the ego, less _stop_within's half metre
+    room = _give_way_room_m(e.other_distance_m, e.other_length_m, view.width_m) - 0.5
+    return room > stop + 0.5
 
 
 def _give_way_room_m(distance_m: float, length_m: float, other_width_m: float) -> float:

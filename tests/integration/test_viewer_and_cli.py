@@ -119,8 +119,12 @@ def test_sumos_own_fcd_output_carries_each_game_vehicles_state(tmp_path, policy)
     if policy == "paper":  # the paper's symmetric deadlock, four times: stalled, for good
         assert seen - {None} == {GOING, YIELDING, STALLED}
         assert set(last.values()) == {STALLED}
-    else:  # one goes first out of the deadlock, in turn; nobody stalls
-        assert {GOING, YIELDING, DEADLOCK_BREAKING} <= seen and STALLED not in seen
+    else:  # the shipped cross is a priority junction: the road settles the four, nobody stalls
+        assert {GOING, YIELDING} <= seen and STALLED not in seen
+        assert DEADLOCK_BREAKING not in seen
+        # the minor arms wait at their lines for the major ones, which never yield to them
+        assert all(YIELDING in {s for _, s in states[v]} for v in ("n", "s"))
+        assert all(YIELDING not in {s for _, s in states[v]} for v in ("e", "w"))
 
 
 @pytest.fixture(scope="module")

@@ -112,7 +112,13 @@ def test_the_major_cars_game_leaves_out_a_minor_car_standing_at_its_line():
     standing = _game(15.0, 9.0, 0.0, True, False)
     moving_ego = _view(10.0, standing)
     assert waits_at_its_line(moving_ego, standing, "safe")
-    for view, e in ((moving_ego, _game(15.0, 9.0, 3.0, True, False)),  # it moves
+    # moving, it counts while it can still stop comfortably before the ego's way: at 3 m/s it
+    # needs 1 m at 4.5 m/s^2; its room is its distance less 3.4 m (the footprints) less its
+    # half length, less half a metre
+    room = 9.0 - (L + W) / 2 - L / 2 - 0.5
+    assert 3.0 ** 2 / (2 * COMFORT_DECEL_MPS2) + 0.5 < room
+    assert waits_at_its_line(moving_ego, _game(15.0, 9.0, 3.0, True, False), "safe")
+    for view, e in ((moving_ego, _game(15.0, 9.0, 6.0, True, False)),  # 4 m to stop: too late
                     (moving_ego, _game(15.0, 9.0, 0.0, True, False, other_inside=True)),
                     (moving_ego, _game(15.0, 9.0, 0.0, True, False, merges=True)),
                     (moving_ego, _game(15.0, 9.0, 0.0, True, False, other_signal="g")),
@@ -122,7 +128,7 @@ def test_the_major_cars_game_leaves_out_a_minor_car_standing_at_its_line():
         assert not waits_at_its_line(view, e, "safe")
     d = Draft()
     d.candidates.append(Candidate(standing, None))
-    d.candidates.append(Candidate(_game(15.0, 9.0, 3.0, True, False, oid="c"), None))
+    d.candidates.append(Candidate(_game(15.0, 9.0, 6.0, True, False, oid="c"), None))
     WorldYields("safe").apply(moving_ego, d)
     assert [c.status for c in d.candidates] == [WAITS_AT_LINE, PARTNER]
 
