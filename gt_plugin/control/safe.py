@@ -95,8 +95,9 @@ gives one right of way (a major link against a minor one, :func:`road_priority`)
 minor link, not yet in the junction, gives way to a game car of this policy that comes on the
 major one (:class:`GiveWay`'s gap test, without its exceptions for SUMO's drivers), stopping at
 its stop line, not just short of the conflict, and only where it can braking comfortably; one
-that cannot is a partner as before. Once it stands there and sees the major car, the major
-car's game leaves it out while the major car moves (:func:`waits_at_its_line`). The filters are
+that cannot is a partner as before. While the major car moves, its game leaves out a minor car
+not yet in the junction that sees it and stands, or can still stop comfortably before its way
+(:func:`waits_at_its_line`). The filters are
 untouched: whichever of the two guarded the other before still does, so only the games change.
 Without this rule the symmetric game served a major road no faster than a minor one, and a
 minor car that the filter stopped just inside the junction stood nose-in across the major
@@ -141,8 +142,8 @@ alone from what it observes; the waits they can create, and what resolves each:
   stands; a turner that can no longer stop is a partner, settled as any two game vehicles.
 - *game vehicle for game vehicle by the road's right of way* (no light, major against minor):
   the minor car waits at its line only for a major one that moves, and takes a gap it accepts;
-  the major car's game, while it moves, leaves out a minor one standing at its line that sees it
-  (only its filter may slow it, as for any car at rest that may start); once both stand they are
+  the major car's game, while it moves, leaves out a minor one that sees it and stands at its
+  line or can still stop comfortably (only its filter may slow it); once both stand they are
   partners and deadlock breaking settles them; a minor car that can no longer stop comfortably,
   or is inside already, is a partner, settled as any two game vehicles.
 - *across junctions*, through queues: no game vehicle enters a junction whose exit has no room
@@ -765,7 +766,7 @@ class GiveWay:
     And a game vehicle of this policy with right of way by the road where no light controls
     either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,
     the ego, not yet in the junction, stops at its stop line if it can braking comfortably
-    (:func:`_wait_at_line_m`); the other's game leaves it out once it stands there
+    (:func:`_wait_at_line_m`); the other's game leaves it out while it can still stop
     (:func:`waits_at_its_line`); the filters are untouched."""
 
     policy_name: str = "safe"
