@@ -358,12 +358,7 @@ def waits_at_its_line(view: EgoView, e: Encounter, policy_name: str) -> bool:
     if not (road_priority(e, policy_name) is True and not e.other_inside and not e.merges
             and e.ego_seen and view.speed_mps >= REST_SPEED_MPS):
         return False
-    if e.other_speed_mps < REST_SPEED_MPS:
-        return True
-    stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
-    # its own give-way room, seen from the ego, less _stop_within's half metre
-    room = _give_way_room_m(e.other_distance_m, e.other_length_m, view.width_m) - 0.5
-    return room > stop + 0.5
+    return e.other_speed_mps < REST_SPEED_MPS or _stops_where_it_gives_way(view, e)
 
 
 def _give_way_room_m(distance_m: float, length_m: float, other_width_m: float) -> float:
@@ -382,10 +377,14 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     (docs/robustness.md, where the guarantee ends)."""
     if not e.other_is_game:
         return world_yields(view, e)
-    if signal_priority(e, policy_name) is not True:
-        return False
+    return signal_priority(e, policy_name) is True and _stops_where_it_gives_way(view, e)
+
+
+def _stops_where_it_gives_way(view: EgoView, e: Encounter) -> bool:
+    """The other can still stop comfortably (``COMFORT_DECEL_MPS2``) where its own
+    :class:`GiveWay` stops it before the ego's way, half a metre to spare."""
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
-    # the turner's own give-way room, seen from the ego, less _stop_within's half metre
+    # its own give-way room, seen from the ego, less _stop_within's half metre
     room = _give_way_room_m(e.other_distance_m, e.other_length_m, view.width_m) - 0.5
     return room > stop + 0.5
 
