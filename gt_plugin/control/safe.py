@@ -831,8 +831,8 @@ def held_in_the_way_m(view: EgoView) -> float | None:
 
     SUMO's junction model (which the ``safe`` cars drive inside) lets a car of a minor link into
     the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
-    right of way comes (one whose conflict lies beyond that point, on a major link and moving, or
-    already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
+    right of way comes (one whose conflict lies beyond that point, on a major link and moving, on
+    a link SUMO's own foes of the ego's link name, moving or standing, or already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
     for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
     same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
     rule's gains at 100% game vehicles, docs/traffic.md).
@@ -855,13 +855,16 @@ def held_in_the_way_m(view: EgoView) -> float | None:
         entry = e.ego_entry_m - length / 2  # its front to the stop line
         if entry <= 0:
             continue
-        # one with right of way that comes (one standing before the junction requests nothing
-        # of SUMO's model, nor takes its turn), or one already inside: SUMO holds the ego there
-        # for its own drivers; for a game car (SUMO's model ignores those for a game car) the
-        # ego's own give-way, game or filter may stop it at the same place
+        # one with right of way that comes (on a major link against the ego's minor one, one
+        # standing before the junction requests nothing of SUMO's model, nor takes its turn),
+        # one SUMO's own foes of the ego's link name (moving or standing: SUMO holds the ego
+        # inside for it, measured where both links are minor), or one already inside: SUMO
+        # holds the ego there for its own drivers; for a game car (SUMO's model ignores those
+        # for a game car) the ego's own give-way, game or filter may stop it at the same place
         if e.ego_distance_m > wait and not signal_separates(e) and (
-                e.other_inside or (e.other_major is True and e.ego_major is False
-                                   and e.other_speed_mps >= REST_SPEED_MPS)):
+                e.other_inside or e.other_has_way
+                or (e.other_major is True and e.ego_major is False
+                    and e.other_speed_mps >= REST_SPEED_MPS)):
             holders.add(wait)
         held = e.ego_distance_m - (wait - length / 2)  # its centre, held there, to the point
         before, after = zone_reach_m(length, view.width_m, e.other_width_m,

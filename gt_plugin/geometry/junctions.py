@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass
-from typing import Iterator, Mapping, NamedTuple, Protocol, Sequence
+from typing import Iterable, Iterator, Mapping, NamedTuple, Protocol, Sequence
 
 # BAND_M: centrelines closer than this are a band (two 1.8 m wide cars may touch); defined
 # beside the encounter's bands, in the control layer (which geometry may import), so the filter
@@ -37,6 +37,11 @@ class LinkSource(LaneSource, Protocol):
 
     def link_info(self, from_lane: str, to_lane: str) -> tuple[bool, bool]:
         """(major: the link has priority, signalised: a traffic light controls it)."""
+        ...
+
+    def link_foes(self, from_lane: str, to_lane: str) -> Iterable[str]:
+        """The approach lanes whose links SUMO's junction model gives right of way over this
+        link (empty where the source does not know)."""
         ...
 
 
@@ -64,6 +69,11 @@ class Link:
         Where on the chain an internal junction holds a vehicle of a minor link until its foes
         are by: the first internal lane's end [m from the chain's start], where SUMO splits a
         connection's internal lane in two (``via``); NaN for a chain of one lane (no wait inside).
+    foe_lanes
+        The approach lanes whose links SUMO gives right of way over this one
+        (:meth:`LinkSource.link_foes`): at its stop line and, where it has one, at its internal
+        junction. Finer than ``major``: two minor links may each yield to the other, one at the
+        line and one inside.
     """
 
     key: int
@@ -75,6 +85,7 @@ class Link:
     major: bool
     signalised: bool
     wait_m: float = math.nan
+    foe_lanes: frozenset[str] = frozenset()
 
 
 class Passage(NamedTuple):
@@ -116,7 +127,7 @@ class LinkTable:
             length = sum(self._src.lane_length(c) for c in chain)
             wait = self._src.lane_length(chain[0]) if len(chain) > 1 else math.nan
             ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
-                      major, signalised, wait)
+                      major, signalised, wait, frozenset(self._src.link_foes(from_lane, to_lane)))
             self._links[k] = ln
         return ln
 

@@ -70,6 +70,9 @@ class Meeting(NamedTuple):
     ego_wait_m
         The ego's centre to the internal junction on its own link (as ``other_wait_m``) [m]; NaN
         where its link has none.
+    other_has_way
+        SUMO's junction model gives the other's link right of way over the ego's (its approach
+        lane is one of :attr:`Link.foe_lanes` of the ego's link).
     """
 
     other_id: str
@@ -91,6 +94,7 @@ class Meeting(NamedTuple):
     ego_seen: bool = True
     merges: bool = False
     ego_wait_m: float = math.nan
+    other_has_way: bool = False
 
 
 class Look(NamedTuple):
@@ -311,7 +315,8 @@ class LinkScene:
                                                                         olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
-                            mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m)
+                            mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
+                            olink.from_lane in mlink.foe_lanes)
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -499,6 +499,16 @@ class SumoWorld:
         """(major: SUMO's link has priority, signalised: a traffic light controls it)."""
         return self._lane(from_lane)[4].get(to_lane, (False, False))
 
+    def link_foes(self, from_lane: str, to_lane: str) -> tuple[str, ...]:
+        """The approach lanes whose links SUMO gives right of way over the link between two
+        lanes (``lane.getFoes``; read once per link: the table interns its links); none where
+        SUMO has no connection between them (a way rebuilt inside a junction after a lane
+        change there names the approach lane the vehicle left)."""
+        try:
+            return tuple(self._ls.lane.getFoes(from_lane, to_lane))
+        except self._ls.TraCIException:
+            return ()
+
     def link_states(self, from_lane: str) -> dict[str, str]:
         """The current state of each signalised link leaving a lane (to lane -> SUMO's state
         letter; links no light controls may be left out).

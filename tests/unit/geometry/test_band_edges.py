@@ -30,6 +30,9 @@ class Net(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return False, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
 
 def _conflict(src: Net, a: tuple[str, str, str], b: tuple[str, str, str]):
     """The table's conflict of link a with link b, and each link's path and chain length."""

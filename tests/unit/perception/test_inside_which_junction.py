@@ -40,6 +40,9 @@ class TwoJunctions(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) in {("W_in", "M"), ("M", "E_out")}, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
 
 def _meeting(ego_front_on: str, ego_front_m: float, other_lane: str, other_to_start_m: float):
     """The ego's one meeting, at ``b``, with a car on S->N, the ego's front ``ego_front_m`` into

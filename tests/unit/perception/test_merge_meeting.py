@@ -35,6 +35,9 @@ class MergeAndCross(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) == ("W_in", "E_out"), False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
 
 def test_the_meeting_of_two_ways_onto_one_lane_is_a_merge_and_a_crossing_is_not():
     src = MergeAndCross()
