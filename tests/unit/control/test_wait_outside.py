@@ -142,3 +142,18 @@ def test_too_late_to_stop_at_the_line_it_drives_on():
     d.accel_mps2 = 1.0
     WaitOutside().apply(_view(14.0, _holder(), _enc("w", HELD)), d)
     assert d.accel_mps2 == 1.0 and d.note == ""
+
+
+@pytest.mark.parametrize("speed", [0.0, 8.0])
+def test_a_foe_whose_link_sumo_gives_right_of_way_holds_it_where_both_links_are_minor(speed):
+    # cologne1_unsig (docs/traffic.md): a turnaround and a left turn onto one lane, both `m`;
+    # SUMO lets the turnaround in first and holds it at its internal junction for the left
+    # turner, standing at its own line, in the left turner's way: only SUMO's foes say so
+    foe = _enc("h", WAIT + 6.0, other_has_way=True)._replace(other_speed_mps=speed)
+    assert held_in_the_way_m(_view(5.0, foe, _enc("w", HELD))) == pytest.approx(ENTRY - L / 2)
+    assert held_in_the_way_m(_view(5.0, foe._replace(other_has_way=False),
+                                   _enc("w", HELD))) is None
+    # ... and still only where the place it is held lies in some way's zone, its conflict beyond
+    assert held_in_the_way_m(_view(5.0, foe)) is None
+    assert held_in_the_way_m(_view(5.0, foe._replace(ego_distance_m=WAIT - 0.5),
+                                   _enc("w", HELD))) is None
