@@ -1001,8 +1001,10 @@ class SafetyFilter:
         if guard:
             # at rest, one that cannot see the ego does not guard it either: it may start at once
             prompt = frozenset(e.other_id for e in guard if not e.ego_seen)
+            relying = frozenset(e.other_id for e in guard
+                                if e.other_id not in static and self._counts_on_me(view, e))
             accel, changed = filter_command(view, accel, [a * k for a in acts], p.dt_s, guard,
-                                            a_max, b_max, self.options, static, prompt)
+                                            a_max, b_max, self.options, static, prompt, relying)
         if room < math.inf:
             behind = within_room(view, accel, room, p.dt_s, b_max)
             if behind != accel:
@@ -1010,6 +1012,21 @@ class SafetyFilter:
         if changed:
             draft.accel_mps2 = accel
             draft.note = "filter"
+
+    def _counts_on_me(self, view: EgoView, e: Encounter) -> bool:
+        """A partner the ego guards that, by the same shared rule, may take itself for the first
+        of the pair and so not guard the ego: one that runs this policy and sees the ego, and
+        leads the pair's hierarchy, or (without one) is the nearer of the two to its point (the
+        one-guard rule keeps a first car first while it is the nearer; its memory is its own, so
+        the ego counts every nearer one)."""
+        if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
+            return False
+        mine, theirs = self.role, e.other_role
+        if {mine, theirs} == {"leader", "follower"}:
+            return theirs == "leader"
+        if mine == theirs == "auto":
+            return not _ego_leads_auto(view, e)
+        return e.other_distance_m < e.ego_distance_m
 
     def _defers_to_me(self, view: EgoView, e: Encounter, a_mps2: float, b_mps2: float) -> bool:
         """A partner that keeps out of the ego's way by its own filter: one that runs this

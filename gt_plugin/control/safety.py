@@ -240,7 +240,8 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
                    encounters: Sequence[Encounter], a_max: float, b_max: float,
                    options: SafetyOptions = SafetyOptions(),
                    static: frozenset[str] = frozenset(),
-                   prompt: frozenset[str] = frozenset()) -> tuple[float, bool]:
+                   prompt: frozenset[str] = frozenset(),
+                   relying: frozenset[str] = frozenset()) -> tuple[float, bool]:
     """The command to apply instead of ``accel_mps2`` (world units), and whether it changed.
 
     Parameters
@@ -263,6 +264,10 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         Vehicles that stand and stay (see :func:`zone_clear_times`).
     prompt
         Vehicles that may start at once from rest (see :func:`zone_clear_times`).
+    relying
+        Vehicles that count on the ego to keep out of their way (they take themselves for the
+        first of the pair and do not guard it): where nothing is safe, the command nearest the
+        game's that is safe against these is taken before the last resort.
     """
     unc = view.uncertainty
     kept = [(zone_clear_times(view, e, a_max, options, unc, e.other_id in static,
@@ -327,6 +332,16 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         if 0 < len(soonest) < len(zones):
             for c in cands:
                 if _safe(view, c, soonest, dt, b, options, unc)[0]:
+                    return c, True
+    # nothing is safe against all: keep the promise to those that count on it (they do not
+    # guard it and come on), and leave the others, which guard it, to keep out of its way
+    # (cologne3_unsig: a car braking for the one first over it found a third car's zone around
+    # it, left soonest and met the first)
+    if relying:
+        theirs = [z for z, e in kept if e.other_id in relying]
+        if theirs and len(theirs) < len(zones):
+            for c in cands:
+                if _safe(view, c, theirs, dt, b, options, unc)[0]:
                     return c, True
     return best, True
 

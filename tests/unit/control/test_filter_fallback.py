@@ -93,3 +93,59 @@ def test_inside_each_others_zones_the_one_clear_of_the_others_path_stays_while_i
     # but standing across the moving car's path, b leaves soonest: a cannot pass it
     view, es = _inside_each_others_zones(0.3, b_across_a=True)
     assert _all(view, es, A_MAX) > -B_MAX
+
+
+def _between_two() -> tuple[EgoView, list[Encounter]]:
+    """4.3 m x 1.8 m cars. The ego (1.55 m/s) 6 m before its point with "first", a game car nearer its own (5.4 m,
+    creeping at 1.1 m/s), at 141 degrees, and already 4.5 m past its point with "third", a game
+    car coming at 6 m/s 10.9 m out (cologne3_unsig at 100%, seed 1, t = 167.7 s; the lanes'
+    bands as measured there)."""
+    first = Encounter("first", 6.01, 5.37, 1.09, math.radians(141), 4.3, 1.8,
+                      other_is_game=True, other_policy="safe", ego_inside=True,
+                      other_inside=True, ego_band_m=(3.0, 2.5), other_band_m=(2.25, 3.0))
+    third = Encounter("third", -4.54, 10.86, 6.03, math.radians(142), 4.3, 1.8,
+                      other_is_game=True, other_policy="safe", ego_inside=True,
+                      other_inside=True, ego_band_m=(2.75, 3.25), other_band_m=(3.0, 2.5))
+    return EgoView("ego", 1.55, 4.3, 1.8, 1.0, A_MAX, B_MAX, (first, third)), [first, third]
+
+
+def test_with_nothing_safe_it_keeps_out_of_the_way_of_the_car_that_counts_on_it():
+    view, es = _between_two()
+    opts = SafetyOptions()
+    # the premise: braking keeps it out of the first car's zone, but not out of the third's
+    # (it stands in it already); going on meets the first: nothing is safe against both
+    assert filter_command(view, -B_MAX, ACTIONS, DT, es[:1], A_MAX, B_MAX, opts) == (-B_MAX, False)
+    assert filter_command(view, -B_MAX, ACTIONS, DT, es[1:], A_MAX, B_MAX, opts)[1]
+    # the last resort alone leaves soonest, into the first car's way
+    assert filter_command(view, A_MAX, ACTIONS, DT, es, A_MAX, B_MAX, opts)[0] > 0
+    # told that the first counts on it, it brakes, as little as keeps it out of the first's
+    # way (of the game's actions, the nearest to its command); the third guards it and keeps out
+    u, changed = filter_command(view, A_MAX, ACTIONS, DT, es, A_MAX, B_MAX, opts,
+                                relying=frozenset({"first"}))
+    assert changed and u < 0
+    assert filter_command(view, u, ACTIONS, DT, es[:1], A_MAX, B_MAX, opts) == (u, False)
+    assert all(filter_command(view, c, ACTIONS, DT, es[:1], A_MAX, B_MAX, opts)[1]
+               for c in ACTIONS if c > u)
+    # counting on it alone changes nothing where something is safe, or where every zone is one
+    # of those that count on it (then the last resort's rule for the pair stands)
+    assert filter_command(view, -B_MAX, ACTIONS, DT, es[:1], A_MAX, B_MAX, opts,
+                          relying=frozenset({"first"})) == (-B_MAX, False)
+    assert filter_command(view, A_MAX, ACTIONS, DT, es, A_MAX, B_MAX, opts,
+                          relying=frozenset({"first", "third"}))[0] > 0
+
+
+def test_a_car_counts_on_the_ego_when_by_the_shared_rule_it_may_take_itself_for_first():
+    from gt_plugin.control.safe import SafetyFilter
+    from gt_plugin.paramsets import load_params
+
+    view, (first, third) = _between_two()
+    f = SafetyFilter(load_params("full-scale").base, "", "safe")
+    assert f._counts_on_me(view, first)  # nearer its point than the ego to its own
+    assert not f._counts_on_me(view, third)  # the ego is the nearer: the third guards it
+    for other in (first._replace(other_is_game=False), first._replace(other_policy="paper"),
+                  first._replace(ego_seen=False)):
+        assert not f._counts_on_me(view, other)  # no such rule, or it cannot see the ego
+    lead = SafetyFilter(load_params("full-scale").base, "leader", "safe")
+    assert not lead._counts_on_me(view, first._replace(other_role="follower"))
+    follow = SafetyFilter(load_params("full-scale").base, "follower", "safe")
+    assert follow._counts_on_me(view, third._replace(other_role="leader"))
