@@ -831,8 +831,9 @@ def held_in_the_way_m(view: EgoView) -> float | None:
 
     SUMO's junction model (which the ``safe`` cars drive inside) lets a car of a minor link into
     the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
-    right of way comes (one whose conflict lies beyond that point, on a major link and moving, on
-    a link SUMO's own foes of the ego's link name, moving or standing, or already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
+    right of way comes (one whose conflict lies beyond that point, on a major link and moving, a
+    driver of SUMO's on a link SUMO's own foes of the ego's link name, moving or standing, or
+    already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
     for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
     same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
     rule's gains at 100% game vehicles, docs/traffic.md).
@@ -857,12 +858,13 @@ def held_in_the_way_m(view: EgoView) -> float | None:
             continue
         # one with right of way that comes (on a major link against the ego's minor one, one
         # standing before the junction requests nothing of SUMO's model, nor takes its turn),
-        # one SUMO's own foes of the ego's link name (moving or standing: SUMO holds the ego
-        # inside for it, measured where both links are minor), or one already inside: SUMO
+        # a driver of SUMO's on a link SUMO's own foes of the ego's link name (moving or
+        # standing: SUMO holds the ego inside for it, measured where both links are minor; not
+        # a game car, which SUMO's model ignores for the ego), or one already inside: SUMO
         # holds the ego there for its own drivers; for a game car (SUMO's model ignores those
         # for a game car) the ego's own give-way, game or filter may stop it at the same place
         if e.ego_distance_m > wait and not signal_separates(e) and (
-                e.other_inside or e.other_has_way
+                e.other_inside or (e.other_has_way and not e.other_is_game)
                 or (e.other_major is True and e.ego_major is False
                     and e.other_speed_mps >= REST_SPEED_MPS)):
             holders.add(wait)

@@ -153,6 +153,9 @@ def test_a_foe_whose_link_sumo_gives_right_of_way_holds_it_where_both_links_are_
     assert held_in_the_way_m(_view(5.0, foe, _enc("w", HELD))) == pytest.approx(ENTRY - L / 2)
     assert held_in_the_way_m(_view(5.0, foe._replace(other_has_way=False),
                                    _enc("w", HELD))) is None
+    # a game car SUMO's model ignores for the ego: only the old rule's ranks count for it
+    assert held_in_the_way_m(_view(5.0, foe._replace(other_is_game=True, other_keeps_rules=False),
+                                   _enc("w", HELD))) is None
     # ... and still only where the place it is held lies in some way's zone, its conflict beyond
     assert held_in_the_way_m(_view(5.0, foe)) is None
     assert held_in_the_way_m(_view(5.0, foe._replace(ego_distance_m=WAIT - 0.5),
