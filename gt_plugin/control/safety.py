@@ -266,8 +266,8 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
         Vehicles that may start at once from rest (see :func:`zone_clear_times`).
     relying
         Vehicles that count on the ego to keep out of their way (they take themselves for the
-        first of the pair and do not guard it): where nothing is safe, the command nearest the
-        game's that is safe against these is taken before the last resort.
+        first of the pair and do not guard it): where nothing is safe, a moving ego takes the
+        command nearest the game's that is safe against these before the last resort.
     """
     unc = view.uncertainty
     kept = [(zone_clear_times(view, e, a_max, options, unc, e.other_id in static,
@@ -333,11 +333,11 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
             for c in cands:
                 if _safe(view, c, soonest, dt, b, options, unc)[0]:
                     return c, True
-    # nothing is safe against all: keep the promise to those that count on it (they do not
-    # guard it and come on), and leave the others, which guard it, to keep out of its way
+    # nothing is safe against all: moving, keep the promise to those that count on it (they do
+    # not guard it and come on), and leave the others, which guard it, to keep out of its way
     # (cologne3_unsig: a car braking for the one first over it found a third car's zone around
-    # it, left soonest and met the first)
-    if relying:
+    # it, left soonest and met the first); at rest, as above, the old last resort
+    if relying and v >= 0.1:
         theirs = [z for z, e in kept if e.other_id in relying]
         if theirs and len(theirs) < len(zones):
             for c in cands:

@@ -149,3 +149,15 @@ def test_a_car_counts_on_the_ego_when_by_the_shared_rule_it_may_take_itself_for_
     assert not lead._counts_on_me(view, first._replace(other_role="follower"))
     follow = SafetyFilter(load_params("full-scale").base, "follower", "safe")
     assert follow._counts_on_me(view, third._replace(other_role="leader"))
+
+
+def test_at_rest_the_promise_gives_way_to_the_old_last_resort():
+    # a car standing in another's zone does not wait there for the others while they wait for it
+    # (the rule the fallback's other ways out keep for a car at rest)
+    view, es = _between_two()
+    rest = view._replace(speed_mps=0.0)
+    opts = SafetyOptions()
+    for accel in (A_MAX, 0.0, -B_MAX):
+        assert filter_command(rest, accel, ACTIONS, DT, es, A_MAX, B_MAX, opts,
+                              relying=frozenset({"first"})) == \
+            filter_command(rest, accel, ACTIONS, DT, es, A_MAX, B_MAX, opts)
