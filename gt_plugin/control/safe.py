@@ -75,9 +75,12 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 - where SUMO's junction model would let the ego in and hold it at its own link's internal
   junction, and that place lies in another way's zone (inside some clusters it does: SUMO's own
   drivers are hit there), the ego waits at its stop line instead while a foe that would hold it
-  is in its view (:class:`WaitOutside`, ``note = "wait outside"``). A holder it does not see yet
-  (SUMO's index shows a slow approacher only once it can reach the junction within the horizon)
-  can still hold it there.
+  is in its view (:class:`WaitOutside`, ``note = "wait outside"``). Which foes hold it there is
+  SUMO's own answer where the links' letters give none (``Encounter.other_has_way``: two minor
+  links may each yield to the other, one at the line and one inside). A holder it does not see
+  yet (SUMO's index shows a slow approacher only once it can reach the junction within the
+  horizon) can still hold it there, and so can a leader SUMO holds there, behind which the ego
+  queues inside.
 
 **A light's right of way among game vehicles.** Where two game vehicles of this policy meet at a
 light, one on a green with priority (``G``) and the other on a permissive green (``g``, a turn
@@ -955,7 +958,8 @@ class SafetyFilter:
     room behind them after this step (1 m to spare), else the braking that stops it there. Where
     the filter raises the command to keep the ego out of another's zone, it may so close in on a
     diverging vehicle that stands, within that room (:class:`FollowDivergingWithin` alone does
-    not)."""
+    not). Where nothing is safe, a moving ego keeps out of the way of the partners that count on
+    it by the one-guard rule (:meth:`_counts_on_me`) before the last resort."""
 
     params: GameParams
     role: str
