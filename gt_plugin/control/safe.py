@@ -75,9 +75,10 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
 - where SUMO's junction model would let the ego in and hold it at its own link's internal
   junction, and that place lies in another way's zone (inside some clusters it does: SUMO's own
   drivers are hit there), the ego waits at its stop line instead while a foe that would hold it
-  is in its view (:class:`WaitOutside`, ``note = "wait outside"``). Which foes hold it there is
-  SUMO's own answer where the links' letters give none (``Encounter.other_has_way``: two minor
-  links may each yield to the other, one at the line and one inside). A holder it does not see
+  is in its view (:class:`WaitOutside`, ``note = "wait outside"``). Which drivers hold it there
+  is SUMO's own answer where the links' letters give none (``Encounter.ego_waits_for_other``,
+  the internal junction's foes, link by link: a minor link may wait inside for another minor
+  one). A holder it does not see
   yet (SUMO's index shows a slow approacher only once it can reach the junction within the
   horizon) can still hold it there, and so can a leader SUMO holds there, behind which the ego
   queues inside.
@@ -835,8 +836,8 @@ def held_in_the_way_m(view: EgoView) -> float | None:
     SUMO's junction model (which the ``safe`` cars drive inside) lets a car of a minor link into
     the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
     right of way comes (one whose conflict lies beyond that point, on a major link and moving, a
-    driver of SUMO's on a link SUMO's own foes of the ego's link name, moving or standing, or
-    already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
+    driver of SUMO's on a link that internal junction waits for by SUMO's own foes, moving or
+    standing, or already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
     for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
     same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
     rule's gains at 100% game vehicles, docs/traffic.md).
@@ -861,13 +862,14 @@ def held_in_the_way_m(view: EgoView) -> float | None:
             continue
         # one with right of way that comes (on a major link against the ego's minor one, one
         # standing before the junction requests nothing of SUMO's model, nor takes its turn),
-        # a driver of SUMO's on a link SUMO's own foes of the ego's link name (moving or
-        # standing: SUMO holds the ego inside for it, measured where both links are minor; not
-        # a game car, which SUMO's model ignores for the ego), or one already inside: SUMO
+        # a driver of SUMO's on a link the ego's internal junction waits for by SUMO's own foes
+        # (moving or standing: SUMO held the ego inside for one standing at its line, where
+        # both links are minor; not a game car, which SUMO's model ignores for the ego), or one
+        # already inside: SUMO
         # holds the ego there for its own drivers; for a game car (SUMO's model ignores those
         # for a game car) the ego's own give-way, game or filter may stop it at the same place
         if e.ego_distance_m > wait and not signal_separates(e) and (
-                e.other_inside or (e.other_has_way and not e.other_is_game)
+                e.other_inside or (e.ego_waits_for_other and not e.other_is_game)
                 or (e.other_major is True and e.ego_major is False
                     and e.other_speed_mps >= REST_SPEED_MPS)):
             holders.add(wait)
@@ -1022,11 +1024,16 @@ class SafetyFilter:
     def _counts_on_me(self, view: EgoView, e: Encounter) -> bool:
         """A partner the ego guards that, by the same shared rule, may take itself for the first
         of the pair and so not guard the ego: one that runs this policy and sees the ego, and
-        leads the pair's hierarchy, or (without one) is the nearer of the two to its point (the
+        has the light's right of way over it (``signal_priority``: then it does not guard the
+        ego, and where the ego has it, it does), or leads the pair's hierarchy, or (without one)
+        is the nearer of the two to its point (the
         one-guard rule keeps a first car first while it is the nearer; its memory is its own, so
         the ego counts every nearer one)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False
+        light = signal_priority(e, self.policy_name)
+        if light is not None:
+            return not light  # the light settles who guards: the one on a permissive green
         mine, theirs = self.role, e.other_role
         if {mine, theirs} == {"leader", "follower"}:
             return theirs == "leader"

@@ -78,10 +78,11 @@ class Encounter(NamedTuple):
         The ego's centre to the place inside the junction where the world holds it while its own
         link must give way (as ``other_wait_m``) [m]; NaN where its way has none, or the stage
         does not know.
-    other_has_way
-        The world's junction model gives the other's link right of way over the ego's (SUMO's own
-        foes of the ego's link, ``lane.getFoes``), whatever the links' major/minor letters say;
-        False where the stage does not know.
+    ego_waits_for_other
+        At the place inside the junction where the world holds the ego (``ego_wait_m``), it
+        holds it for vehicles on the other's link (SUMO's own foes of that internal junction,
+        link by link), whatever the links' major/minor letters say; False where its link has no
+        such place, or the stage does not know.
     """
 
     other_id: str
@@ -111,7 +112,7 @@ class Encounter(NamedTuple):
     ego_seen: bool = True
     merges: bool = False
     ego_wait_m: float = math.nan
-    other_has_way: bool = False
+    ego_waits_for_other: bool = False
 
 
 class MutualEncounter(NamedTuple):

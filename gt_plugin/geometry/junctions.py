@@ -39,9 +39,9 @@ class LinkSource(LaneSource, Protocol):
         """(major: the link has priority, signalised: a traffic light controls it)."""
         ...
 
-    def link_foes(self, from_lane: str, to_lane: str) -> Iterable[str]:
-        """The approach lanes whose links SUMO's junction model gives right of way over this
-        link (empty where the source does not know)."""
+    def internal_foes(self, internal_lane: str) -> Iterable[str]:
+        """The internal lanes of the links an internal junction waits for, given its internal
+        lane (the one after it on a chain; empty where the source does not know)."""
         ...
 
 
@@ -69,11 +69,11 @@ class Link:
         Where on the chain an internal junction holds a vehicle of a minor link until its foes
         are by: the first internal lane's end [m from the chain's start], where SUMO splits a
         connection's internal lane in two (``via``); NaN for a chain of one lane (no wait inside).
-    foe_lanes
-        The approach lanes whose links SUMO gives right of way over this one
-        (:meth:`LinkSource.link_foes`): at its stop line and, where it has one, at its internal
-        junction. Finer than ``major``: two minor links may each yield to the other, one at the
-        line and one inside.
+    wait_foes
+        The internal lanes of the links whose vehicles its internal junction (at ``wait_m``) holds
+        it for (:meth:`LinkSource.internal_foes` of the chain's second lane; empty without one):
+        SUMO's own answer, link by link, finer than ``major`` (a minor link may hold a vehicle
+        inside for another minor one).
     """
 
     key: int
@@ -85,7 +85,7 @@ class Link:
     major: bool
     signalised: bool
     wait_m: float = math.nan
-    foe_lanes: frozenset[str] = frozenset()
+    wait_foes: frozenset[str] = frozenset()
 
 
 class Passage(NamedTuple):
@@ -127,7 +127,9 @@ class LinkTable:
             length = sum(self._src.lane_length(c) for c in chain)
             wait = self._src.lane_length(chain[0]) if len(chain) > 1 else math.nan
             ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
-                      major, signalised, wait, frozenset(self._src.link_foes(from_lane, to_lane)))
+                      major, signalised, wait,
+                      frozenset(self._src.internal_foes(chain[1])) if len(chain) > 1
+                      else frozenset())
             self._links[k] = ln
         return ln
 

@@ -70,9 +70,9 @@ class Meeting(NamedTuple):
     ego_wait_m
         The ego's centre to the internal junction on its own link (as ``other_wait_m``) [m]; NaN
         where its link has none.
-    other_has_way
-        SUMO's junction model gives the other's link right of way over the ego's (its approach
-        lane is one of :attr:`Link.foe_lanes` of the ego's link).
+    ego_waits_for_other
+        The internal junction on the ego's link holds it for vehicles on the other's link (one
+        of the other's internal lanes is among :attr:`Link.wait_foes` of the ego's).
     """
 
     other_id: str
@@ -94,7 +94,7 @@ class Meeting(NamedTuple):
     ego_seen: bool = True
     merges: bool = False
     ego_wait_m: float = math.nan
-    other_has_way: bool = False
+    ego_waits_for_other: bool = False
 
 
 class Look(NamedTuple):
@@ -316,7 +316,7 @@ class LinkScene:
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
                             mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
-                            olink.from_lane in mlink.foe_lanes)
+                            bool(mlink.wait_foes) and not mlink.wait_foes.isdisjoint(olink.chain))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -499,13 +499,12 @@ class SumoWorld:
         """(major: SUMO's link has priority, signalised: a traffic light controls it)."""
         return self._lane(from_lane)[4].get(to_lane, (False, False))
 
-    def link_foes(self, from_lane: str, to_lane: str) -> tuple[str, ...]:
-        """The approach lanes whose links SUMO gives right of way over the link between two
-        lanes (``lane.getFoes``; read once per link: the table interns its links); none where
-        SUMO has no connection between them (a way rebuilt inside a junction after a lane
-        change there names the approach lane the vehicle left)."""
+    def internal_foes(self, internal_lane: str) -> tuple[str, ...]:
+        """The internal lanes of the links an internal junction waits for, given its internal
+        lane (``lane.getInternalFoes``: its ``intLanes`` in the network file; read once per
+        link, the table interns its links); none for a lane SUMO does not know."""
         try:
-            return tuple(self._ls.lane.getFoes(from_lane, to_lane))
+            return tuple(self._ls.lane.getInternalFoes(internal_lane))
         except self._ls.TraCIException:
             return ()
 

@@ -161,3 +161,17 @@ def test_at_rest_the_promise_gives_way_to_the_old_last_resort():
         assert filter_command(rest, accel, ACTIONS, DT, es, A_MAX, B_MAX, opts,
                               relying=frozenset({"first"})) == \
             filter_command(rest, accel, ACTIONS, DT, es, A_MAX, B_MAX, opts)
+
+
+def test_at_a_light_the_car_on_the_permissive_green_guards_and_so_counts_on_nobody():
+    from gt_plugin.control.safe import SafetyFilter
+    from gt_plugin.paramsets import load_params
+
+    view, (first, third) = _between_two()
+    f = SafetyFilter(load_params("full-scale").base, "", "safe")
+    # the nearer car on `g` against the ego on `G` guards the ego: it does not count on it
+    assert not f._counts_on_me(view, first._replace(ego_signal="G", other_signal="g"))
+    # the farther car on `G` against the ego on `g` does not guard it: it counts on the ego
+    assert f._counts_on_me(view, third._replace(ego_signal="g", other_signal="G"))
+    # both on `G`: the light settles nothing, nearness does
+    assert f._counts_on_me(view, first._replace(ego_signal="G", other_signal="G"))

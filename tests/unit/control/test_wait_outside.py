@@ -149,9 +149,9 @@ def test_a_foe_whose_link_sumo_gives_right_of_way_holds_it_where_both_links_are_
     # cologne1_unsig (docs/traffic.md): a turnaround and a left turn onto one lane, both `m`;
     # SUMO lets the turnaround in first and holds it at its internal junction for the left
     # turner, standing at its own line, in the left turner's way: only SUMO's foes say so
-    foe = _enc("h", WAIT + 6.0, other_has_way=True)._replace(other_speed_mps=speed)
+    foe = _enc("h", WAIT + 6.0, ego_waits_for_other=True)._replace(other_speed_mps=speed)
     assert held_in_the_way_m(_view(5.0, foe, _enc("w", HELD))) == pytest.approx(ENTRY - L / 2)
-    assert held_in_the_way_m(_view(5.0, foe._replace(other_has_way=False),
+    assert held_in_the_way_m(_view(5.0, foe._replace(ego_waits_for_other=False),
                                    _enc("w", HELD))) is None
     # a game car SUMO's model ignores for the ego: only the old rule's ranks count for it
     assert held_in_the_way_m(_view(5.0, foe._replace(other_is_game=True, other_keeps_rules=False),

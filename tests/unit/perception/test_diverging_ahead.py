@@ -34,7 +34,7 @@ class Fork(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return True, False
 
-    def link_foes(self, from_lane, to_lane):
+    def internal_foes(self, internal_lane):
         return ()
 
 

@@ -40,7 +40,7 @@ class TwoJunctions(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) in {("W_in", "M"), ("M", "E_out")}, False
 
-    def link_foes(self, from_lane, to_lane):
+    def internal_foes(self, internal_lane):
         return ()
 
 

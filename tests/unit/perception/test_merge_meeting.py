@@ -35,7 +35,7 @@ class MergeAndCross(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) == ("W_in", "E_out"), False
 
-    def link_foes(self, from_lane, to_lane):
+    def internal_foes(self, internal_lane):
         return ()
 
 
