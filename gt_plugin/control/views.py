@@ -80,9 +80,9 @@ class Encounter(NamedTuple):
         does not know.
     ego_waits_for_other
         At the place inside the junction where the world holds the ego (``ego_wait_m``), it
-        holds it for vehicles on the other's link (SUMO's own foes of that internal junction,
-        link by link), whatever the links' major/minor letters say; False where its link has no
-        such place, or the stage does not know.
+        holds it for vehicles approaching on the other's link (SUMO's own foes of that internal
+        junction), whatever the links' major/minor letters say; False where its link has no such
+        place, or the stage does not know.
     """
 
     other_id: str

@@ -39,6 +39,11 @@ class LinkSource(LaneSource, Protocol):
         """(major: the link has priority, signalised: a traffic light controls it)."""
         ...
 
+    def link_foes(self, from_lane: str, to_lane: str) -> Iterable[str]:
+        """The approach lanes whose vehicles the link waits for (empty where the source does
+        not know)."""
+        ...
+
     def internal_foes(self, internal_lane: str) -> Iterable[str]:
         """The internal lanes of the links an internal junction waits for, given its internal
         lane (the one after it on a chain; empty where the source does not know)."""
@@ -70,10 +75,12 @@ class Link:
         are by: the first internal lane's end [m from the chain's start], where SUMO splits a
         connection's internal lane in two (``via``); NaN for a chain of one lane (no wait inside).
     wait_foes
-        The internal lanes of the links whose vehicles its internal junction (at ``wait_m``) holds
-        it for (:meth:`LinkSource.internal_foes` of the chain's second lane; empty without one):
-        SUMO's own answer, link by link, finer than ``major`` (a minor link may hold a vehicle
-        inside for another minor one).
+        The links whose approaching vehicles its internal junction (at ``wait_m``) holds it for,
+        as (approach lane, internal lane) sets: SUMO's own answer, finer than ``major`` (a minor
+        link may hold a vehicle inside for another minor one). A foe approaching on a lane of the
+        first (:meth:`LinkSource.link_foes`: lane by lane) through an internal lane of the second
+        (:meth:`LinkSource.internal_foes` of the chain's second lane: link by link) holds it;
+        both empty without an internal junction.
     """
 
     key: int
@@ -85,7 +92,7 @@ class Link:
     major: bool
     signalised: bool
     wait_m: float = math.nan
-    wait_foes: frozenset[str] = frozenset()
+    wait_foes: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
 
 
 class Passage(NamedTuple):
@@ -128,8 +135,9 @@ class LinkTable:
             wait = self._src.lane_length(chain[0]) if len(chain) > 1 else math.nan
             ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
                       major, signalised, wait,
-                      frozenset(self._src.internal_foes(chain[1])) if len(chain) > 1
-                      else frozenset())
+                      (frozenset(self._src.link_foes(from_lane, to_lane)),
+                       frozenset(self._src.internal_foes(chain[1]))) if len(chain) > 1
+                      else (frozenset(), frozenset()))
             self._links[k] = ln
         return ln
 

@@ -71,8 +71,9 @@ class Meeting(NamedTuple):
         The ego's centre to the internal junction on its own link (as ``other_wait_m``) [m]; NaN
         where its link has none.
     ego_waits_for_other
-        The internal junction on the ego's link holds it for vehicles on the other's link (one
-        of the other's internal lanes is among :attr:`Link.wait_foes` of the ego's).
+        The internal junction on the ego's link holds it for vehicles approaching on the other's
+        link (:attr:`Link.wait_foes` of the ego's: the other's approach lane and one of its
+        internal lanes among them).
     """
 
     other_id: str
@@ -316,7 +317,8 @@ class LinkScene:
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
                             mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
-                            bool(mlink.wait_foes) and not mlink.wait_foes.isdisjoint(olink.chain))
+                            olink.from_lane in mlink.wait_foes[0]
+                            and not mlink.wait_foes[1].isdisjoint(olink.chain))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -44,6 +44,10 @@ class NetLanes:
                 return c.getState() == "M", bool(c.getTLSID())
         return False, False
 
+    def link_foes(self, from_lane: str, to_lane: str) -> Sequence[str]:
+        """Not read from the file (the placement needs no right of way): none."""
+        return ()
+
     def internal_foes(self, internal_lane: str) -> Sequence[str]:
         """Not read from the file (the placement needs no right of way): none."""
         return ()

@@ -499,6 +499,16 @@ class SumoWorld:
         """(major: SUMO's link has priority, signalised: a traffic light controls it)."""
         return self._lane(from_lane)[4].get(to_lane, (False, False))
 
+    def link_foes(self, from_lane: str, to_lane: str) -> tuple[str, ...]:
+        """The approach lanes whose vehicles the link between two lanes waits for
+        (``lane.getFoes``: for a link with an internal junction, that junction's ``incLanes``;
+        read once per link); none where SUMO has no connection between them (a way rebuilt
+        inside a junction after a lane change there names the approach lane it left)."""
+        try:
+            return tuple(self._ls.lane.getFoes(from_lane, to_lane))
+        except self._ls.TraCIException:
+            return ()
+
     def internal_foes(self, internal_lane: str) -> tuple[str, ...]:
         """The internal lanes of the links an internal junction waits for, given its internal
         lane (``lane.getInternalFoes``: its ``intLanes`` in the network file; read once per

@@ -32,7 +32,7 @@ def _config() -> str:
     return str(fetch_resco(default_dest(), ("cologne1",))["cologne1_unsig"])
 
 
-def test_the_link_table_reads_what_an_internal_junction_waits_for_link_by_link():
+def test_the_link_table_reads_what_an_internal_junction_waits_for():
     sumo_binary_env()
     world = SumoWorld(Path(_config()), ["--no-warnings", "true"])
     try:
@@ -40,10 +40,13 @@ def test_the_link_table_reads_what_an_internal_junction_waits_for_link_by_link()
         turn, left, straight = (table.link(*k) for k in (TURNAROUND, LEFT, STRAIGHT))
         assert not turn.major and not left.major  # both `m`: the letters settle nothing
         assert turn.wait_m == turn.wait_m  # the turnaround has an internal junction ...
-        assert not turn.wait_foes.isdisjoint(left.chain)  # ... that waits for the left turn
-        assert turn.wait_foes.isdisjoint(straight.chain)  # not for the straight from its lane
-        assert not left.wait_foes and not straight.wait_foes  # one lane each: no wait inside
+        lanes, internal = turn.wait_foes
+        assert FROM_LEFT in lanes  # ... that waits for what approaches on the left's lane,
+        assert not internal.isdisjoint(left.chain)  # on the left turn,
+        assert internal.isdisjoint(straight.chain)  # not on the straight from the same lane
+        assert not any(left.wait_foes) and not any(straight.wait_foes)  # no wait inside
         assert world.internal_foes(":no_such_lane_0") == ()  # unknown: none, no error
+        assert world.link_foes(FROM_LEFT, TURNAROUND[0]) == ()  # no such connection
     finally:
         world.close()
 

@@ -30,6 +30,9 @@ class Net(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return False, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 

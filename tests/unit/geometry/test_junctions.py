@@ -33,6 +33,9 @@ class Junction(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) in self.major, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 

@@ -18,6 +18,9 @@ class Signalled(Junction):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) in self.major, (from_lane, to_lane) == ("W_in", "E_out")
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 

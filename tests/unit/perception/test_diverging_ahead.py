@@ -34,6 +34,9 @@ class Fork(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return True, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 

@@ -40,6 +40,9 @@ class TwoJunctions(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) in {("W_in", "M"), ("M", "E_out")}, False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 

@@ -35,6 +35,9 @@ class MergeAndCross(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return (from_lane, to_lane) == ("W_in", "E_out"), False
 
+    def link_foes(self, from_lane, to_lane):
+        return ()
+
     def internal_foes(self, internal_lane):
         return ()
 
