@@ -78,10 +78,9 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   is in its view (:class:`WaitOutside`, ``note = "wait outside"``). Which drivers hold it there
   is SUMO's own answer where the links' letters give none (``Encounter.ego_waits_for_other``,
   the internal junction's foes, link by link: a minor link may wait inside for another minor
-  one). A holder it does not see
-  yet (SUMO's index shows a slow approacher only once it can reach the junction within the
-  horizon) can still hold it there, and so can a leader SUMO holds there, behind which the ego
-  queues inside.
+  one). A holder it does not see yet (SUMO's index shows a slow approacher only once it can
+  reach the junction within the horizon) can still hold it there, and so can a leader SUMO holds
+  there, behind which the ego queues inside.
 
 **A light's right of way among game vehicles.** Where two game vehicles of this policy meet at a
 light, one on a green with priority (``G``) and the other on a permissive green (``g``, a turn
@@ -837,8 +836,8 @@ def held_in_the_way_m(view: EgoView) -> float | None:
     the junction and holds it at its link's internal junction (``ego_wait_m``) while a foe with
     right of way comes (one whose conflict lies beyond that point, on a major link and moving, a
     driver of SUMO's on a link that internal junction waits for by SUMO's own foes, moving or
-    standing, or already inside). SUMO's model does so for its own drivers only (it ignores the game's cars
-    for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
+    standing, or already inside). SUMO's model does so for its own drivers only (it ignores the
+    game's cars for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
     same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
     rule's gains at 100% game vehicles, docs/traffic.md).
     On most links that place is clear of every other way; inside some clusters it lies in
@@ -865,9 +864,9 @@ def held_in_the_way_m(view: EgoView) -> float | None:
         # a driver of SUMO's on a link the ego's internal junction waits for by SUMO's own foes
         # (moving or standing: SUMO held the ego inside for one standing at its line, where
         # both links are minor; not a game car, which SUMO's model ignores for the ego), or one
-        # already inside: SUMO
-        # holds the ego there for its own drivers; for a game car (SUMO's model ignores those
-        # for a game car) the ego's own give-way, game or filter may stop it at the same place
+        # already inside: SUMO holds the ego there for its own drivers; for a game car (SUMO's
+        # model ignores those for a game car) the ego's own give-way, game or filter may stop it
+        # at the same place
         if e.ego_distance_m > wait and not signal_separates(e) and (
                 e.other_inside or (e.ego_waits_for_other and not e.other_is_game)
                 or (e.other_major is True and e.ego_major is False
@@ -1026,9 +1025,8 @@ class SafetyFilter:
         of the pair and so not guard the ego: one that runs this policy and sees the ego, and
         has the light's right of way over it (``signal_priority``: then it does not guard the
         ego, and where the ego has it, it does), or leads the pair's hierarchy, or (without one)
-        is the nearer of the two to its point (the
-        one-guard rule keeps a first car first while it is the nearer; its memory is its own, so
-        the ego counts every nearer one)."""
+        is the nearer of the two to its point (the one-guard rule keeps a first car first while
+        it is the nearer; its memory is its own, so the ego counts every nearer one)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False
         light = signal_priority(e, self.policy_name)
