@@ -1,6 +1,8 @@
 """Compiled (numba) geometry for the SUMO loop's hot path: a point's distance to a stretch of a
-path, and whether a standing footprint is across a stretch of a path
-(:func:`gt_plugin.perception.scene.across_path`: the quick bound, then the samples measured).
+path, whether a standing footprint is across a stretch of a path
+(:func:`gt_plugin.perception.scene.across_path`: the quick bound, then the samples measured),
+and every vehicle's place on its path and the junctions within its reach, in one call a step
+(:class:`gt_plugin.geometry.passage_table.PassageTable` holds its columns).
 
 Pure (numpy and numba). ``Path.pose_at``'s interpolation, with a square root for ``hypot``
 (rounding the bound it feeds allows for).
@@ -14,7 +16,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["span_distance", "across_span", "footprint_within", "footprint_distance",
-           "warm_up_geometry", "ROUNDING_M"]
+           "place_and_reach", "warm_up_geometry", "ROUNDING_M"]
 
 ROUNDING_M = 1e-6  # [m] allowance for rounding where a bound decides instead of a distance
 
@@ -75,6 +77,10 @@ def warm_up_geometry() -> None:
     across_span(a, a, a, 0.0, 1.0, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5, 0.5)
     footprint_within(a, a, 0.5, 0.5, 0.0, 1.0, 1.0, 0.5)
     footprint_distance(a, a, 0.5, 0.5, 0.0, 1.0, 1.0)
+    rows, grid = np.zeros(1, np.int64), np.zeros((1, 1))
+    place_and_reach(rows, a[:1], a[:1], a[:1], 1.0, 1.0, a[:1], rows, rows, grid, grid,
+                    np.zeros((1, 1), np.int64), np.zeros((1, 1), np.int64),
+                    np.zeros(1, np.bool_), 1, 1)
 
 
 @_compile
@@ -210,3 +216,139 @@ def footprint_within(px: np.ndarray, py: np.ndarray, x: float, y: float, heading
                 x, y, heading, half_l, half_w, px[k], py[k], px[k + 1], py[k + 1]) < limit_m:
             return True
     return False
+
+
+@_compile
+def place_and_reach(rows: np.ndarray, lane_pos_m: np.ndarray, length_m: np.ndarray,
+                    speed_mps: np.ndarray, horizon_s: float, fixed_m: float,
+                    offset_m: np.ndarray, first: np.ndarray, count: np.ndarray,
+                    start_m: np.ndarray, chain_m: np.ndarray, junction: np.ndarray,
+                    approach: np.ndarray, game: np.ndarray, n_junctions: int, n_approaches: int
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                               np.ndarray]:
+    """Every vehicle's place and reach, and what the junction index gets.
+
+    Parameters
+    ----------
+    rows
+        Each vehicle's row in the table (``n`` vehicles, in the world's order).
+    lane_pos_m, length_m, speed_mps
+        Each vehicle's front on its lane [m], length [m] and speed [m/s].
+    horizon_s, fixed_m
+        The widest game model's horizon [s] and the reach added to every vehicle's (its
+        interaction range in world metres) [m].
+    offset_m, first, count, start_m, chain_m, junction, approach, game
+        The table's columns (by row): the vehicle's lane's offset on its path (NaN: no path),
+        the first passage not left (updated here), the number of passages, each passage's
+        chain start on the path [m], chain length [m], junction number and approach number (its
+        junction and approach lane together), and whether the vehicle is a game vehicle.
+    n_junctions, n_approaches
+        How many junction and approach numbers the table has given.
+
+    Returns
+    -------
+    tuple
+        ``s`` (each vehicle's centre along its path [m], NaN without a path), ``reach`` [m],
+        ``moved`` (its first passage not left changed), and the index's entries in order:
+        vehicle (position in ``rows``), passage (position in its row) and distance to the
+        chain's start [m]. Only the junctions some game vehicle reaches are indexed, and of
+        the vehicles approaching one on a lane only those nearest its start (all of them if
+        they tie), at the place of the lane's first approacher: what
+        :meth:`~gt_plugin.geometry.junctions.JunctionIndex.add` keeps of the whole sequence,
+        in the order it keeps it.
+    """
+    n = len(rows)
+    s_out = np.empty(n)
+    reach_out = np.empty(n)
+    moved = np.zeros(n, np.bool_)
+    reaching = np.zeros(n, np.bool_)
+    wanted = np.zeros(n_junctions, np.bool_)
+    any_wanted = False
+    total = 0
+    for i in range(n):
+        r = rows[i]
+        off = offset_m[r]
+        if off != off:  # no path: SUMO drives it, nobody's partner
+            s_out[i] = np.nan
+            reach_out[i] = np.nan
+            continue
+        length = length_m[i]
+        s = off + lane_pos_m[i] - length / 2
+        reach = speed_mps[i] * horizon_s + fixed_m + length
+        s_out[i] = s
+        reach_out[i] = reach
+        # passages left behind (rear past the chain's end) are a prefix: skip it, kept from
+        # the step before (moved back should the vehicle ever be behind one again)
+        k = first[r]
+        c = count[r]
+        while k > 0 and start_m[r, k - 1] + chain_m[r, k - 1] + length >= s:
+            k -= 1
+        while k < c and start_m[r, k] + chain_m[r, k] + length < s:
+            k += 1
+        if k != first[r]:
+            first[r] = k
+            moved[i] = True
+        if k == c or start_m[r, k] - s > reach:
+            continue  # no junction within reach
+        reaching[i] = True
+        total += c - k
+        if game[r]:
+            for m in range(k, c):
+                if start_m[r, m] - s > reach:
+                    break
+                wanted[junction[r, m]] = True
+                any_wanted = True
+    if not any_wanted:
+        total = 0
+    # the whole sequence the index would be given, then what it keeps of it
+    seq_vehicle = np.empty(total, np.int64)
+    seq_passage = np.empty(total, np.int64)
+    seq_to_start = np.empty(total)
+    seq_approach = np.empty(total, np.int64)  # -1: inside (every one kept)
+    nearest = np.full(n_approaches, np.inf)
+    e = 0
+    if any_wanted:
+        for i in range(n):
+            if not reaching[i]:
+                continue
+            r = rows[i]
+            s = s_out[i]
+            reach = reach_out[i]
+            for m in range(first[r], count[r]):
+                to_start = start_m[r, m] - s
+                if to_start > reach:
+                    break
+                if wanted[junction[r, m]]:
+                    seq_vehicle[e] = i
+                    seq_passage[e] = m
+                    seq_to_start[e] = to_start
+                    if to_start <= 0:
+                        seq_approach[e] = -1
+                    else:
+                        a = approach[r, m]
+                        seq_approach[e] = a
+                        nearest[a] = min(nearest[a], to_start)
+                    e += 1
+    out_vehicle = np.empty(e, np.int64)
+    out_passage = np.empty(e, np.int64)
+    out_to_start = np.empty(e)
+    done = np.zeros(n_approaches, np.bool_)
+    kept = 0
+    for q in range(e):
+        a = seq_approach[q]
+        if a >= 0:
+            if done[a]:
+                continue
+            done[a] = True
+            for q2 in range(q, e):  # this lane's nearest, in order, where its first stood
+                if seq_approach[q2] == a and seq_to_start[q2] == nearest[a]:
+                    out_vehicle[kept] = seq_vehicle[q2]
+                    out_passage[kept] = seq_passage[q2]
+                    out_to_start[kept] = seq_to_start[q2]
+                    kept += 1
+        else:
+            out_vehicle[kept] = seq_vehicle[q]
+            out_passage[kept] = seq_passage[q]
+            out_to_start[kept] = seq_to_start[q]
+            kept += 1
+    return s_out, reach_out, moved, out_vehicle[:kept], out_passage[:kept], out_to_start[:kept]

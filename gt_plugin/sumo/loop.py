@@ -32,6 +32,7 @@ from gt_plugin.game import GameParams, warm_up
 from gt_plugin.geometry import Path, PathError, build_path, lane_path
 from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage
 from gt_plugin.geometry.kernels import warm_up_geometry
+from gt_plugin.geometry.passage_table import PassageTable
 from gt_plugin.measure.listener import (DecisionSample, StepListener, StepSnapshot,
                                         VehicleSample, cleanup, notify)
 from gt_plugin.paramsets import PAPER, ParamSet
@@ -39,7 +40,7 @@ from gt_plugin.perception import (SUMO_KNOWS, EgoKnowledge, GameVehicle, LinkSce
                                   register_game_vehicle, view_of)
 from gt_plugin.specs import parse_spec
 from gt_plugin.sumo.junction_model import JunctionModelShare, committed_to_link
-from gt_plugin.sumo.world import SPEED_MODE, SumoWorld, VehicleObservation
+from gt_plugin.sumo.world import SPEED_MODE, SumoWorld
 
 __all__ = ["LoopOptions", "PhaseTimes", "run_loop"]
 
@@ -78,13 +79,12 @@ class LoopOptions:
 
 @dataclass
 class _Track:
-    """A vehicle's path and the links it takes (None: a route the loop cannot follow), and the
-    first of them it has not left (the ones before stay behind it: its place only grows along
-    one path)."""
+    """A vehicle's path and the links it takes (None: a route the loop cannot follow); the first
+    of them it has not left is kept in the loop's :class:`PassageTable` (the ones before stay
+    behind it: its place only grows along one path)."""
 
     path: Path | None
     passages: tuple[Passage, ...] = ()
-    first: int = 0
     offsets: dict[str, float] | None = field(init=False)  # the path's offset_of, as a dict
 
     def __post_init__(self) -> None:
@@ -96,6 +96,28 @@ class _Here(NamedTuple):
 
     s_m: float
     reach_m: float
+
+
+class _Read(NamedTuple):
+    """This step's vehicles, in the world's order, as columns: what was read (lane, place on it,
+    speed, the type's sizes) and where each is on its path (NaN without one)."""
+
+    ids: tuple[str, ...]
+    at: dict[str, int]  # each vehicle's position in the columns
+    lanes: list[str]
+    lane_pos_m: list[float]
+    speeds: list[float]
+    sizes: list[tuple[float, float, float, float]]  # length, width, max accel, max decel
+    s_m: list[float]
+    reach_m: list[float]
+
+    def here(self, vehicle_id: str) -> _Here | None:
+        """Its place and reach on its path (None: not present, or no path)."""
+        i = self.at.get(vehicle_id)
+        if i is None:
+            return None
+        s = self.s_m[i]
+        return _Here(s, self.reach_m[i]) if s == s else None
 
 
 class PhaseTimes:
@@ -120,22 +142,20 @@ class _Samples(Mapping[str, VehicleSample]):
     asks for it; valid until the world steps (the world does not move in between, so a pose read
     late is the pose of the step)."""
 
-    def __init__(self, world: SumoWorld, obs: dict[str, VehicleObservation],
-                 tracks: dict[str, "_Track"], here: dict[str, "_Here"],
+    def __init__(self, world: SumoWorld, read: _Read, tracks: dict[str, "_Track"],
                  games: dict[str, GameVehicle]) -> None:
-        self._world, self._obs, self._tracks, self._here, self._games = (world, obs, tracks,
-                                                                         here, games)
+        self._world, self._read, self._tracks, self._games = world, read, tracks, games
         self._made: dict[str, VehicleSample] = {}
 
     def __getitem__(self, vid: str) -> VehicleSample:
         v = self._made.get(vid)
         if v is None:
-            o = self._obs[vid]  # KeyError for a vehicle not in the world
-            h = self._here.get(vid)
+            r = self._read
+            i = r.at[vid]  # KeyError for a vehicle not in the world
+            size = r.sizes[i]
             v = self._made[vid] = VehicleSample(
-                vid, vid in self._games, None, o.length_m, o.width_m, o.speed_mps, None,
-                self._tracks[vid].path, h.s_m if h is not None else math.nan, o.lane_id,
-                o.lane_pos_m, self._world)
+                vid, vid in self._games, None, size[0], size[1], r.speeds[i], None,
+                self._tracks[vid].path, r.s_m[i], r.lanes[i], r.lane_pos_m[i], self._world)
         return v
 
     def get(self, vid: str, default: VehicleSample | None = None  # type: ignore[override]
@@ -143,16 +163,16 @@ class _Samples(Mapping[str, VehicleSample]):
         v = self._made.get(vid)  # the listeners ask for the same vehicles again and again
         if v is not None:
             return v
-        return self[vid] if vid in self._obs else default
+        return self[vid] if vid in self._read.at else default
 
     def __contains__(self, vid: object) -> bool:
-        return vid in self._obs
+        return vid in self._read.at
 
     def __iter__(self) -> Iterator[str]:
-        return iter(self._obs)
+        return iter(self._read.ids)
 
     def __len__(self) -> int:
-        return len(self._obs)
+        return len(self._read.ids)
 
 
 def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepListener] = (),
@@ -200,6 +220,10 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
     keeps: dict[str, bool] = {}  # whether a world driver gives way by SUMO's rules (its vType's)
     links = LinkTable(world)
     approach: dict[str, str] = {}  # each vehicle's last lane outside a junction
+    # each vehicle's lane at the last step its track was checked (None: no path, checked every
+    # step): a vehicle on the same lane keeps its track, offset and approach
+    last_lane: dict[str, str | None] = {}
+    table = PassageTable()
     widest = options.params.base  # the widest reach any game vehicle's model has
     share = JunctionModelShare(world)
     clock = time.perf_counter_ns if phases is not None else None
@@ -219,6 +243,8 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             paths.pop(vid, None)
             keeps.pop(vid, None)
             approach.pop(vid, None)
+            last_lane.pop(vid, None)
+            table.drop(vid)
         for vid in world.departed_ids():
             if vid in present_set and vid not in games:
                 g = _register(world, vid, options, dt, share)
@@ -231,9 +257,10 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             break
         if not present and world.min_expected() == 0:
             break
-        obs = world.observe_all(present, False)
-        for vid, o in obs.items():
-            lane = o.lane_id
+        lanes, places, speeds, sizes = world.observe_columns(present)
+        last = last_lane.get
+        for i in [i for i, (v, ln) in enumerate(zip(present, lanes)) if last(v) != ln]:
+            vid, lane = present[i], lanes[i]
             tr = tracks.get(vid)
             if tr is None or tr.offsets is None or lane not in tr.offsets:
                 try:
@@ -248,67 +275,76 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                     tr = tracks[vid] = _Track(None)  # SUMO drives it: not a partner now
                 passages[vid] = tr.passages
                 paths[vid] = tr.path
+                table.set_passages(vid, tr.passages, vid in games)
             if not lane.startswith(":"):
                 approach[vid] = lane
+            if tr.offsets is None:
+                last_lane[vid] = None  # tried again next step
+            else:
+                table.set_offset(vid, tr.offsets[lane])
+                last_lane[vid] = lane
         if clock:
             t1 = clock()
             ns["read"] += t1 - t0
             t0 = t1
-        here, index = _index(obs, tracks, passages, widest, scale, games)
+        read, index = _index(table, tracks, passages, present, lanes, places, speeds, sizes,
+                             widest, scale)
         if clock:
             t1 = clock()
             ns["index"] += t1 - t0
+        at, s_now, reach_now = read.at, read.s_m, read.reach_m
 
         def sight(vid: str) -> Sighting | None:
-            o = obs.get(vid)
-            if o is None:
+            i = at.get(vid)
+            if i is None:
                 return None
-            h = here.get(vid)
+            size = sizes[i]
             g = games.get(vid)
             if g is not None:
                 role, pol = g.declared
-                return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
-                                o.width_m, o.lane_id, True, False, role, pol)
+                return Sighting(vid, True, s_now[i], speeds[i], size[0], size[1], lanes[i], True,
+                                False, role, pol)
             k = keeps.get(vid)
             if k is None:
                 k = keeps[vid] = world.keeps_right_of_way(vid)
-            return Sighting(vid, True, h.s_m if h else math.nan, o.speed_mps, o.length_m,
-                            o.width_m, o.lane_id, False, k)
+            return Sighting(vid, True, s_now[i], speeds[i], size[0], size[1], lanes[i], False,
+                            k)
 
         scene = LinkScene(SUMO_KNOWS, links, index, passages, sight, world, paths)
         decisions: list[DecisionSample] = []
         for gid, g in games.items():
             if clock:
                 t0 = clock()
-            me = obs[gid]
-            h = here[gid]
+            i = at[gid]
+            my_lane, my_speed, size = lanes[i], speeds[i], sizes[i]
+            my_s, my_reach = s_now[i], reach_now[i]
             # its front to the next stop line ahead of it, and the lanes it drives on through
             # the junctions within reach (their limits cap its speed), in one walk
-            front = h.s_m + me.length_m / 2
+            front = my_s + size[0] / 2
             to_stop = math.inf
-            ways = [me.lane_id]
+            ways = [my_lane]
             for pas in passages[gid]:
-                within = pas.s_start_m - h.s_m <= h.reach_m
+                within = pas.s_start_m - my_s <= my_reach
                 if within:
                     ways += (pas.link.from_lane, *pas.link.chain, pas.link.to_lane)
                 if to_stop == math.inf and pas.s_start_m >= front:
                     to_stop = pas.s_start_m - front
                 if not within and to_stop < math.inf:
                     break
-            share.on_lane(gid, me.lane_id,
-                          committed_to_link(to_stop, me.speed_mps, g.max_decel_mps2, dt))
+            share.on_lane(gid, my_lane,
+                          committed_to_link(to_stop, my_speed, g.max_decel_mps2, dt))
             v_des = world.allowed_speed(gid) if g.spec.v_desired_from_world else None
             # positional, in EgoKnowledge's order (the hot path): id, s, v, footprint, limits,
             # lane, its bounds (exact), braking (as commanded), desired speed, reach, top speed
-            view = view_of(scene, EgoKnowledge(gid, h.s_m, me.speed_mps, me.length_m,
-                                               me.width_m, g.max_accel_mps2, g.max_decel_mps2,
-                                               me.lane_id, 0.0, 0.0, 0.0, math.inf, v_des,
-                                               h.reach_m, world.speed_cap_mps(gid, ways)),
+            view = view_of(scene, EgoKnowledge(gid, my_s, my_speed, size[0], size[1],
+                                               g.max_accel_mps2, g.max_decel_mps2, my_lane, 0.0,
+                                               0.0, 0.0, math.inf, v_des, my_reach,
+                                               world.speed_cap_mps(gid, ways)),
                             scale, t)
             t_view = clock_ns()
             d = g.policy.decide(view)
             t_decided = clock_ns()
-            v_new = max(me.speed_mps + d.accel_mps2 * dt, 0.0)
+            v_new = max(my_speed + d.accel_mps2 * dt, 0.0)
             world.set_speed(gid, v_new)
             if clock:
                 t1 = clock()
@@ -316,14 +352,14 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
                 ns["decisions"] += t_decided - t_view
                 ns["commands"] += t1 - t_decided
             decisions.append(DecisionSample(gid, t, g.spec.controller, g.spec.role, view, d,
-                                            (v_new - me.speed_mps) / dt,
+                                            (v_new - my_speed) / dt,
                                             (t_decided - t_view) / 1000.0))
         if clock:
             t0 = clock()
         if active:
-            notify(active, StepSnapshot(t, scale, _Samples(world, obs, tracks, here, games),
+            notify(active, StepSnapshot(t, scale, _Samples(world, read, tracks, games),
                                         tuple(decisions), tuple(world.collisions()),
-                                        {vid: o.speed_mps for vid, o in obs.items()}))
+                                        dict(zip(present, speeds))))
         if clock:
             t1 = clock()
             ns["listeners"] += t1 - t0
@@ -332,7 +368,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         if phases is not None:
             ns["sumo"] += clock() - t0  # type: ignore[misc]
             phases.steps += 1
-            phases.vehicle_steps += len(obs)
+            phases.vehicle_steps += len(present)
             phases.game_steps += len(games)
     t_end = world.time_s()
     cleanup(active, t_end)
@@ -359,11 +395,14 @@ def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
     return g
 
 
-def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
-           ahead: dict[str, tuple[Passage, ...]], p: GameParams, scale: float,
-           games: Mapping[str, object]) -> tuple[dict[str, _Here], JunctionIndex]:
+def _index(table: PassageTable, tracks: Mapping[str, _Track],
+           ahead: dict[str, tuple[Passage, ...]], ids: tuple[str, ...], lanes: list[str],
+           lane_pos_m: list[float], speeds: list[float],
+           sizes: list[tuple[float, float, float, float]], p: GameParams,
+           scale: float) -> tuple[_Read, JunctionIndex]:
     """Every vehicle's place on its path, and the junctions it can reach within the horizon of
-    the widest game model ``p``; ``ahead`` gets each vehicle's passages not yet left.
+    the widest game model ``p`` (one compiled call over ``table``); ``ahead`` gets each
+    vehicle's passages not yet left.
 
     Only the junctions some game vehicle reaches are indexed: a game vehicle looks at no other
     (its look walks the same passages within the same reach), and every vehicle's passages there
@@ -372,50 +411,14 @@ def _index(obs: dict[str, VehicleObservation], tracks: dict[str, _Track],
     # the collision term's range; a footprint of slack is added per vehicle
     horizon_s = p.horizon_steps * p.dt_s
     fixed = p.interaction_range_m() * scale
-    here: dict[str, _Here] = {}
+    s, reach, moved, entries = table.place_and_reach(ids, lane_pos_m, [z[0] for z in sizes],
+                                                     speeds, horizon_s, fixed)
+    for i in moved:
+        vid = ids[i]
+        ahead[vid] = tracks[vid].passages[table.first_of(vid):]
     index = JunctionIndex()
-    reaching: list[tuple[str, tuple[Passage, ...], int, float, float]] = []
-    wanted: set[str] = set()
-    for vid, o in obs.items():
-        tr = tracks[vid]
-        offsets = tr.offsets
-        if offsets is None:
-            continue
-        off = offsets.get(o.lane_id)
-        if off is None:
-            raise PathError(f"vehicle {vid!r} is on lane {o.lane_id!r}, off its path")
-        s = off + o.lane_pos_m - o.length_m / 2
-        length = o.length_m
-        reach = o.speed_mps * horizon_s + fixed + length
-        here[vid] = _Here(s, reach)
-        # passages left behind (rear past the chain's end) are a prefix: skip it, kept from the
-        # step before (moved back should the vehicle ever be behind one again)
-        passes = tr.passages
-        k = first = tr.first
-        while k > 0 and passes[k - 1].s_start_m + passes[k - 1].link.length_m + length >= s:
-            k -= 1
-        while k < len(passes) and passes[k].s_start_m + passes[k].link.length_m + length < s:
-            k += 1
-        if k != first:
-            tr.first = k
-            ahead[vid] = passes[k:]
-        if k == len(passes) or passes[k].s_start_m - s > reach:
-            continue  # no junction within reach
-        reaching.append((vid, passes, k, s, reach))
-        if vid in games:
-            for n in range(k, len(passes)):
-                pas = passes[n]
-                if pas.s_start_m - s > reach:
-                    break
-                wanted.add(pas.link.junction)
-    if not wanted:
-        return here, index
-    for vid, passes, k, s, reach in reaching:
-        for n in range(k, len(passes)):
-            pas = passes[n]
-            to_start = pas.s_start_m - s
-            if to_start > reach:
-                break
-            if pas.link.junction in wanted:
-                index.add(vid, pas, to_start)
-    return here, index
+    for i, m, to_start in entries:
+        vid = ids[i]
+        index.add(vid, tracks[vid].passages[m], to_start)
+    return _Read(ids, dict(zip(ids, range(len(ids)))), lanes, lane_pos_m, speeds, sizes, s,
+                 reach), index

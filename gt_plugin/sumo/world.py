@@ -382,6 +382,17 @@ class SumoWorld:
                                           nan, t[0], t[1])
         return out
 
+    def observe_columns(self, vehicle_ids: Sequence[str]
+                        ) -> tuple[list[str], list[float], list[float],
+                                   list[tuple[float, float, float, float]]]:
+        """Every listed vehicle's lane, place on it [m] and speed [m/s], and its type's (length,
+        width, accel, decel), as columns in the listed order (the loop's read: the same calls as
+        ``observe_all(ids, False)``, without a tuple per vehicle)."""
+        c = self._calls
+        types, typ = self._vehicle_types, self._type
+        return ([*map(c.lane, vehicle_ids)], [*map(c.lane_position, vehicle_ids)],
+                [*map(c.speed, vehicle_ids)], [types.get(v) or typ(v) for v in vehicle_ids])
+
     def keeps_right_of_way(self, vehicle_id: str) -> bool:
         """Whether SUMO's junction model makes the vehicle give way by the rules (its vType does
         not set jmIgnoreFoeProb or jmIgnoreJunctionFoeProb), read once per vType."""

@@ -11,14 +11,29 @@ import random
 from gt_plugin.game import GameParams
 from gt_plugin.geometry import Path
 from gt_plugin.geometry.junctions import JunctionIndex, Link, Passage
-from gt_plugin.sumo.loop import _index, _Track
-from gt_plugin.sumo.world import VehicleObservation
+from gt_plugin.geometry.passage_table import PassageTable
+from gt_plugin.sumo.loop import _index, _Read, _Track
 
 LENGTH_M = 5.0
 CHAIN_M = 15.0
 PATH = Path(("L",), (("L", 0.0),), (2000.0,), (((0.0, 0.0), (2000.0, 0.0)),))
 PASSAGES = tuple(Passage(Link(k, f"J{k % 3}", f"a{k}", (f":J{k % 3}_{k}_0",), f"b{k}", CHAIN_M,
                               True, False), 100.0 + 60.0 * k) for k in range(12))
+
+
+def _step(table: PassageTable, tracks: dict[str, _Track], ahead: dict[str, tuple[Passage, ...]],
+          vehicles: dict[str, tuple[str, float, float]], games: set[str], params: GameParams
+          ) -> tuple[_Read, JunctionIndex]:
+    """The loop's index of ``vehicles`` (id: lane, front's place on it, speed) on their tracks,
+    their rows made as the loop makes them when a vehicle is first seen."""
+    for vid, (lane, _, _) in vehicles.items():
+        if vid not in table:
+            table.set_passages(vid, tracks[vid].passages, vid in games)
+        table.set_offset(vid, tracks[vid].offsets[lane])
+    ids = tuple(vehicles)
+    return _index(table, tracks, ahead, ids, [vehicles[v][0] for v in ids],
+                  [vehicles[v][1] for v in ids], [vehicles[v][2] for v in ids],
+                  [(LENGTH_M, 1.8, 0.0, 0.0)] * len(ids), params, 1.0)
 
 
 def _naive(s: float, reach: float) -> tuple[JunctionIndex, tuple[Passage, ...]]:
@@ -37,21 +52,22 @@ def test_the_index_and_the_passages_ahead_are_the_whole_paths_at_every_step():
     params = GameParams()
     track = _Track(PATH, PASSAGES)
     ahead = {"v": PASSAGES}
+    table = PassageTable(rows=1, width=2)  # grown on the way
     s = 0.0
     for step in range(600):
         back = -70.0 if step % 97 == 96 else 0.0  # behind a passage it had left
         s = max(s + back + rng.choice([0.0, 0.4, 1.3, 4.0, 25.0]), -LENGTH_M)
         speed = rng.choice([0.0, 3.0, 13.9])
         lane_pos = s + LENGTH_M / 2  # the centre's place is the front less half the length
-        obs = {"v": VehicleObservation("v", "L", lane_pos, speed, 0.0, 0.0, 0.0, 0.0, LENGTH_M,
-                                       1.8)}
-        here, index = _index(obs, {"v": track}, ahead, params, 1.0, {"v": None})
-        want_index, want_ahead = _naive(here["v"].s_m, here["v"].reach_m)
-        assert abs(here["v"].s_m - s) < 1e-9
+        read, index = _step(table, {"v": track}, ahead, {"v": ("L", lane_pos, speed)}, {"v"},
+                            params)
+        here = read.here("v")
+        want_index, want_ahead = _naive(here.s_m, here.reach_m)
+        assert abs(here.s_m - s) < 1e-9
         for j in ("J0", "J1", "J2"):
             assert index.at(j) == want_index.at(j), (step, s, j)
         assert ahead["v"] == want_ahead, (step, s)
-    assert track.first > 0  # it did skip
+    assert table.first_of("v") > 0  # it did skip
 
 
 def test_only_the_junctions_a_game_vehicle_reaches_are_indexed_with_all_their_occupants():
@@ -66,16 +82,16 @@ def test_only_the_junctions_a_game_vehicle_reaches_are_indexed_with_all_their_oc
         lanes = {vid: f"L{k % 3}" for k, vid in enumerate(ids)}
         paths = {ln: Path((ln,), ((ln, 0.0),), (2000.0,), (((0.0, 0.0), (2000.0, 0.0)),))
                  for ln in set(lanes.values())}
-        obs = {vid: VehicleObservation(vid, lanes[vid], rng.uniform(0.0, 800.0),
-                                       rng.choice([0.0, 3.0, 13.9]), 0.0, 0.0, 0.0, 0.0,
-                                       LENGTH_M, 1.8) for vid in ids}
-        games = {vid: None for vid in ids if rng.random() < 0.3}
+        obs = {vid: (lanes[vid], rng.uniform(0.0, 800.0), rng.choice([0.0, 3.0, 13.9]))
+               for vid in ids}
+        games = {vid for vid in ids if rng.random() < 0.3}
 
         def tracks() -> dict[str, _Track]:
             return {vid: _Track(paths[lanes[vid]], PASSAGES) for vid in ids}
 
-        here, index = _index(obs, tracks(), {}, params, 1.0, games)
-        _, everyone = _index(obs, tracks(), {}, params, 1.0, dict.fromkeys(ids))
+        read, index = _step(PassageTable(), tracks(), {}, obs, games, params)
+        _, everyone = _step(PassageTable(), tracks(), {}, obs, set(ids), params)
+        here = {g: read.here(g) for g in games}
         reached = {pas.link.junction for g in games for pas in PASSAGES
                    if here[g].s_m <= pas.s_end_m + LENGTH_M
                    and pas.s_start_m - here[g].s_m <= here[g].reach_m}
