@@ -100,3 +100,46 @@ def test_of_two_diverging_vehicles_the_nearer_ones_room_and_speed(near_first: bo
     my_front = passages["ego"][0].s_start_m - (30.0 + L / 2)
     assert look.diverging_gap_m == pytest.approx(my_front + past["near"] - L / 2)
     assert look.diverging_speed_mps == 0.0
+
+
+class MergeThenFork(Fork):
+    """A_in and B_in merge into W_in (junction m) before the fork at j."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.shape.update({
+            "A_in": [(-200.0, -1.6), (-100.0, -1.6)],
+            ":m_0_0": [(-100.0, -1.6), (-60.0, -1.6)],
+            "B_in": [(-200.0, -40.0), (-100.0, -20.0)],
+            ":m_1_0": [(-100.0, -20.0), (-80.0, -5.0), (-60.0, -1.6)],
+        })
+        self.links.update({"A_in": [("W_in", ":m_0_0")], ":m_0_0": [("W_in", "")],
+                           "B_in": [("W_in", ":m_1_0")], ":m_1_0": [("W_in", "")]})
+
+
+@pytest.mark.parametrize("other_lane, in_the_way", [("B_in", False), ("W_in", True),
+                                                     (":j_1_0", True)])
+def test_only_one_on_the_approach_lane_or_in_the_junction_is_ahead_on_it(other_lane: str,
+                                                                          in_the_way: bool):
+    """The ego on A_in, the other nearer the fork along its own way: on B_in, still before the
+    merge into W_in, it meets the ego where their ways merge first and is no vehicle ahead on
+    W_in (cologne3_unsig 30%, seed 3: a car waited 1.2 m behind one that waited behind it); on
+    W_in, or in the fork's junction, it is."""
+    src = MergeThenFork()
+    table = LinkTable(src)
+    paths = {"ego": build_path(src, "A_in", ["A_in", "W_in", "E_out"]),
+             "d": build_path(src, "B_in", ["B_in", "W_in", "N_out"]) if other_lane == "B_in"
+             else build_path(src, "W_in", ["W_in", "N_out"])}
+    passages = {v: table.passages(p) for v, p in paths.items()}
+    fork_ego = next(p for p in passages["ego"] if p.link.junction == "j")
+    fork_other = next(p for p in passages["d"] if p.link.junction == "j")
+    s_ego = fork_ego.s_start_m - 70.0  # the ego's centre 70 m before the fork
+    other_to_start = {"B_in": 60.0, "W_in": 20.0, ":j_1_0": -3.0}[other_lane]
+    index = JunctionIndex()
+    index.add("d", fork_other, other_to_start)
+    seen = {"d": Sighting("d", True, fork_other.s_start_m - other_to_start, 0.0, L, W,
+                          other_lane, True, False)}
+    scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
+                      MovingReads())
+    look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id="A_in", reach_m=100.0))
+    assert (look.diverging_gap_m < math.inf) is in_the_way
