@@ -183,8 +183,8 @@ class EgoView(NamedTuple):
         The gap from its front to the rear of a vehicle that left its approach lane ahead of it on
         another link and is still in its way (the two links have not separated yet) [m]; inf if
         none. SUMO's car-following does not see such a vehicle under speed mode 55. Only one on
-        that lane or in that junction counts: one still upstream on another lane meets the
-        vehicle first where their ways merge (an encounter there).
+        that lane, or with its front past the junction's start, counts: one still upstream on
+        another lane meets the vehicle first where their ways merge (an encounter there).
     uncertainty
         Bounds on what it does not know (the hil stage's sensing); exact elsewhere. The paper
         policy ignores it; ``safe`` accounts for it.

@@ -279,14 +279,13 @@ class LinkScene:
                 if olink.from_lane == mlink.from_lane:
                     other = self.sighting(oid) if olink is not mlink else None
                     # it left the ego's approach lane on another link: in the way until they
-                    # part. Only one on that lane or in the junction is ahead on it: one still
-                    # upstream on another lane meets the ego first where their ways merge (an
-                    # encounter there; cologne3_unsig 30%, seed 3: a car stood 1.2 m behind one
-                    # that waited behind it, 41 stalled), one on the ego's own lane ahead of it
-                    # is its leader (car-following)
-                    if other is not None and (
-                            other.lane_id == mlink.from_lane or occ.to_start_m <= 0
-                            or _on_internal_lane_of(other.lane_id, olink.junction)):
+                    # part. Only one on that lane, or with its front past the chain's start, is
+                    # ahead on it: one still upstream on another lane meets the ego first where
+                    # their ways merge (an encounter there; cologne3_unsig 30%, seed 3: a car
+                    # stood 1.2 m behind one that waited behind it, 41 stalled), one on the
+                    # ego's own lane ahead of it is its leader (car-following)
+                    if other is not None and (other.lane_id == mlink.from_lane
+                                              or occ.to_start_m < other.length_m / 2):
                         rear_past = -occ.to_start_m - other.length_m / 2
                         my_front = mine.s_start_m - (s_me + half)
                         ahead_of_me = -occ.to_start_m > s_me - mine.s_start_m  # centre first

@@ -117,29 +117,47 @@ class MergeThenFork(Fork):
                            "B_in": [("W_in", ":m_1_0")], ":m_1_0": [("W_in", "")]})
 
 
-@pytest.mark.parametrize("other_lane, in_the_way", [("B_in", False), ("W_in", True),
-                                                     (":j_1_0", True)])
-def test_only_one_on_the_approach_lane_or_in_the_junction_is_ahead_on_it(other_lane: str,
-                                                                          in_the_way: bool):
-    """The ego on A_in, the other nearer the fork along its own way: on B_in, still before the
-    merge into W_in, it meets the ego where their ways merge first and is no vehicle ahead on
-    W_in (cologne3_unsig 30%, seed 3: a car waited 1.2 m behind one that waited behind it); on
-    W_in, or in the fork's junction, it is."""
-    src = MergeThenFork()
+class ShortFork(MergeThenFork):
+    """The turn through the fork 1 m long: a car's front is on its exit lane while its centre is
+    still before the chain's start."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.shape[":j_1_0"] = [(-8.0, -1.6), (-7.0, -1.6)]
+        self.shape["N_out"] = [(-7.0, -1.6), (-7.0, 60.0)]
+
+
+@pytest.mark.parametrize("net, other_lane, other_s, in_the_way", [
+    (MergeThenFork, "B_in", 95.0, False),  # upstream on the merging lane
+    (MergeThenFork, ":m_1_0", 110.0, False),  # in the merge junction
+    (MergeThenFork, "W_in", None, True),  # on the approach lane
+    (MergeThenFork, ":j_1_0", None, True),  # its front in the fork, its centre before it
+    (ShortFork, "N_out", None, True),  # its front past the short turn, its centre before it
+])
+def test_only_one_on_the_approach_lane_or_with_its_front_past_the_start_is_ahead_on_it(
+        net: type, other_lane: str, other_s: float | None, in_the_way: bool):
+    """The ego on A_in, 142 m before the fork along its way; the other, standing, nearer the
+    fork along its own. Upstream on B_in, before the merge into W_in, or in the merge junction,
+    it meets the ego first where their ways merge and is no vehicle ahead on W_in
+    (cologne3_unsig 30%, seed 3: a car waited 1.2 m behind one that waited behind it); on W_in,
+    or with its front past the fork's start (on the turn, or already on its exit lane), it is."""
+    src = net()
     table = LinkTable(src)
     paths = {"ego": build_path(src, "A_in", ["A_in", "W_in", "E_out"]),
-             "d": build_path(src, "B_in", ["B_in", "W_in", "N_out"]) if other_lane == "B_in"
-             else build_path(src, "W_in", ["W_in", "N_out"])}
+             "d": build_path(src, "B_in", ["B_in", "W_in", "N_out"])}
     passages = {v: table.passages(p) for v, p in paths.items()}
     fork_ego = next(p for p in passages["ego"] if p.link.junction == "j")
     fork_other = next(p for p in passages["d"] if p.link.junction == "j")
-    s_ego = fork_ego.s_start_m - 70.0  # the ego's centre 70 m before the fork
-    other_to_start = {"B_in": 60.0, "W_in": 20.0, ":j_1_0": -3.0}[other_lane]
+    s_ego = 50.0  # its centre on A_in
+    assert fork_ego.s_start_m - s_ego == pytest.approx(142.0)
+    if other_s is None:  # 20 m before the fork on W_in, else its front just past the start
+        other_s = fork_other.s_start_m - (20.0 if other_lane == "W_in" else 1.0)
+    assert paths["d"].lane_at(other_s + L / 2)[0] == other_lane  # its front is where we say
+    other_to_start = fork_other.s_start_m - other_s
     index = JunctionIndex()
     index.add("d", fork_other, other_to_start)
-    seen = {"d": Sighting("d", True, fork_other.s_start_m - other_to_start, 0.0, L, W,
-                          other_lane, True, False)}
+    seen = {"d": Sighting("d", True, other_s, 0.0, L, W, other_lane, True, False)}
     scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
                       MovingReads())
-    look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id="A_in", reach_m=100.0))
+    look = scene.look(EgoKnowledge("ego", s_ego, 8.0, L, W, lane_id="A_in", reach_m=200.0))
     assert (look.diverging_gap_m < math.inf) is in_the_way
