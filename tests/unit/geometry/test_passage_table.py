@@ -76,16 +76,23 @@ def _reference(vehicles: list[tuple[_Vehicle, float, float, float]], horizon_s: 
     return s_out, reach_out, moved, entries
 
 
-def _passages(rng: random.Random, key: list[int]) -> tuple[Passage, ...]:
+def _draw(rng: random.Random, lo: float, hi: float, grid: bool) -> float:
+    """A uniform draw, or on a half-metre grid (ties, places exactly at a chain's start or end,
+    bounds met exactly: the comparisons' edges)."""
+    x = rng.uniform(lo, hi)
+    return round(x * 2) / 2 if grid else x
+
+
+def _passages(rng: random.Random, key: list[int], grid: bool) -> tuple[Passage, ...]:
     out = []
-    s = rng.uniform(-20.0, 60.0)
+    s = _draw(rng, -20.0, 60.0, grid)
     for _ in range(rng.randint(0, 12)):
-        chain = rng.choice([0.0, rng.uniform(3.0, 40.0)])
+        chain = rng.choice([0.0, _draw(rng, 3.0, 40.0, grid)])
         j = f"J{rng.randrange(9)}"
         key[0] += 1
         lane = f"{j}a{rng.randrange(3)}"  # few approach lanes a junction: queues on them
         out.append(Passage(Link(key[0], j, lane, (f":{j}_0_0",), "b", chain, True, False), s))
-        s += chain + rng.choice([0.0, rng.uniform(1.0, 200.0)])
+        s += chain + rng.choice([0.0, _draw(rng, 1.0, 200.0, grid)])
     return tuple(out)
 
 
@@ -104,8 +111,9 @@ def _same(a: list[float], b: list[float]) -> bool:
 def test_the_compiled_step_is_the_python_loop_bit_for_bit():
     rng = random.Random(11)
     key = [0]
-    kept = given = 0
-    for _ in range(60):
+    kept = given = ties = edges = 0
+    for fleet_no in range(120):
+        grid = fleet_no % 2 == 1
         table = PassageTable(rows=2, width=2)  # small: the rows and columns must grow
         fleet: dict[str, _Vehicle] = {}
         places: dict[str, float] = {}
@@ -117,19 +125,25 @@ def test_the_compiled_step_is_the_python_loop_bit_for_bit():
                 vid = f"v{rng.randrange(10 ** 6)}"
                 if vid in fleet:
                     continue
-                v = fleet[vid] = _Vehicle(rng.choice([None, rng.uniform(-50.0, 400.0)]),
-                                          _passages(rng, key), rng.random() < 0.4)
-                places[vid] = rng.uniform(0.0, 300.0)
+                v = fleet[vid] = _Vehicle(rng.choice([None, _draw(rng, -50.0, 400.0, grid)]),
+                                          _passages(rng, key, grid), rng.random() < 0.4)
+                places[vid] = _draw(rng, 0.0, 300.0, grid)
                 table.set_passages(vid, v.passages, v.game)
                 table.set_offset(vid, math.nan if v.offset is None else v.offset)
             for vid, v in fleet.items():
-                if rng.random() < 0.05 and v.offset is not None:
+                if rng.random() < 0.03:  # a new path (a lane change off it): the row rewritten
+                    v.passages, v.first = _passages(rng, key, grid), 0
+                    v.offset = rng.choice([None, _draw(rng, -50.0, 400.0, grid)])
+                    table.set_passages(vid, v.passages, v.game)
+                    table.set_offset(vid, math.nan if v.offset is None else v.offset)
+                elif rng.random() < 0.05 and v.offset is not None:
                     v.offset += rng.choice([-100.0, 35.5, 120.25])  # a new lane on its path
                     table.set_offset(vid, v.offset)
                 places[vid] += rng.choice([0.0, 0.3, 1.7, 13.9, -40.0])  # back too
             ids = tuple(fleet)
-            rows = [(fleet[v], places[v], rng.choice([4.3, 5.0, 12.0]),
-                     rng.choice([0.0, 1e-13, 2.7, 13.9, rng.uniform(0.0, 30.0)])) for v in ids]
+            rows = [(fleet[v], places[v], rng.choice([4.0, 5.0, 12.0] if grid else [4.3, 5.0, 12.0]),
+                     rng.choice([0.0, 2.0, 4.5] if grid else
+                                [0.0, 1e-13, 2.7, 13.9, rng.uniform(0.0, 30.0)])) for v in ids]
             horizon_s, fixed = rng.choice([(2.0, 0.0), (3.1, 7.25), (0.7, 40.0)])
             got = table.place_and_reach(ids, [r[1] for r in rows], [r[2] for r in rows],
                                         [r[3] for r in rows], horizon_s, fixed)
@@ -142,11 +156,16 @@ def test_the_compiled_step_is_the_python_loop_bit_for_bit():
             assert set(got[3]) <= set(want[3])
             kept += len(got[3])
             given += len(want[3])
+            starts = [(fleet[ids[i]].passages[m].link.from_lane, t) for i, m, t in want[3]
+                      if t > 0]
+            ties += len(starts) - len(set(starts))
+            edges += sum(t == 0 for _, _, t in want[3])
             for vid in ids:
                 assert table.first_of(vid) == fleet[vid].first
             assert all(type(x) is float for x in got[0] + got[1] + [e[2] for e in got[3]])
     assert key[0] > 1000  # the fleets had passages
     assert 0 < kept < given  # queues were there, and only their fronts were kept
+    assert ties > 0 and edges > 0  # the grid's fleets drew tied approachers and exact edges
 
 
 def test_of_a_queue_the_nearest_are_kept_where_its_first_stood():
