@@ -837,9 +837,9 @@ def held_in_the_way_m(view: EgoView) -> float | None:
     right of way comes (one whose conflict lies beyond that point, on a major link and moving, a
     driver of SUMO's on a link that internal junction waits for by SUMO's own foes, moving or
     standing, or already inside). SUMO's model does so for its own drivers only (it ignores the
-    game's cars for a game car); toward a game car the ego's own give-way, game or filter may stop it at the
-    same place, so such a car holds it too (measured: counting SUMO's drivers only gave up the
-    rule's gains at 100% game vehicles, docs/traffic.md).
+    game's cars for a game car); toward a game car the ego's own give-way, game or filter may
+    stop it at the same place, so such a car holds it too (measured: counting SUMO's drivers
+    only gave up the rule's gains at 100% game vehicles, docs/traffic.md).
     On most links that place is clear of every other way; inside some clusters it lies in
     another way's zone (the lanes' own band), and a driver on that way hits the car held there
     (SUMO's own drivers collide so, docs/traffic.md). So while such a foe is in its view and some

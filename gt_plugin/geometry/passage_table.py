@@ -99,10 +99,6 @@ class PassageTable:
         if r is not None:
             self._free.append(r)
 
-    @property
-    def n_junctions(self) -> int:
-        return len(self._junctions)
-
     def _grow(self, rows: int | None = None, width: int | None = None) -> None:
         old_rows, old_width = self.start_m.shape
         rows, width = rows or old_rows, width or old_width
@@ -129,11 +125,10 @@ class PassageTable:
         places and reaches [m] (NaN without a path), the positions of those whose first passage
         not left changed, and the index's entries (vehicle position, passage position, distance
         to the chain's start [m]) in order."""
-        n = len(vehicle_ids)
         s, reach, moved, ov, op, ot = place_and_reach(
-            self.rows(vehicle_ids), np.array(lane_pos_m, dtype=np.float64).reshape(n),
-            np.array(length_m, dtype=np.float64).reshape(n),
-            np.array(speed_mps, dtype=np.float64).reshape(n), horizon_s, fixed_m,
+            self.rows(vehicle_ids), np.array(lane_pos_m, dtype=np.float64),
+            np.array(length_m, dtype=np.float64), np.array(speed_mps, dtype=np.float64),
+            horizon_s, fixed_m,
             self.offset_m, self.first, self.count, self.start_m, self.chain_m, self.junction,
             self.approach, self.game, max(len(self._junctions), 1),
             max(len(self._approaches), 1))

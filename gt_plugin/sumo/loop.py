@@ -91,13 +91,6 @@ class _Track:
         self.offsets = dict(self.path.offsets) if self.path is not None else None
 
 
-class _Here(NamedTuple):
-    """Where a vehicle is this step, on its path."""
-
-    s_m: float
-    reach_m: float
-
-
 class _Read(NamedTuple):
     """This step's vehicles, in the world's order, as columns: what was read (lane, place on it,
     speed, the type's sizes) and where each is on its path (NaN without one)."""
@@ -110,14 +103,6 @@ class _Read(NamedTuple):
     sizes: list[tuple[float, float, float, float]]  # length, width, max accel, max decel
     s_m: list[float]
     reach_m: list[float]
-
-    def here(self, vehicle_id: str) -> _Here | None:
-        """Its place and reach on its path (None: not present, or no path)."""
-        i = self.at.get(vehicle_id)
-        if i is None:
-            return None
-        s = self.s_m[i]
-        return _Here(s, self.reach_m[i]) if s == s else None
 
 
 class PhaseTimes:
@@ -233,11 +218,11 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
         t0 = clock() if clock else 0
         t = world.time_s()
         present = world.vehicle_ids()
-        present_set = set(present)
-        for vid in [v for v in games if v not in present_set]:
+        at = dict(zip(present, range(len(present))))  # each one's place in this step's columns
+        for vid in [v for v in games if v not in at]:
             del games[vid]  # arrived, removed or teleported away
             share.left(vid)
-        for vid in [v for v in tracks if v not in present_set]:
+        for vid in [v for v in tracks if v not in at]:
             del tracks[vid]
             passages.pop(vid, None)
             paths.pop(vid, None)
@@ -246,7 +231,7 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             last_lane.pop(vid, None)
             table.drop(vid)
         for vid in world.departed_ids():
-            if vid in present_set and vid not in games:
+            if vid in at and vid not in games:
                 g = _register(world, vid, options, dt, share)
                 if g is not None:
                     games[vid] = g
@@ -287,12 +272,12 @@ def run_loop(world: SumoWorld, options: LoopOptions, listeners: Iterable[StepLis
             t1 = clock()
             ns["read"] += t1 - t0
             t0 = t1
-        read, index = _index(table, tracks, passages, present, lanes, places, speeds, sizes,
-                             widest, scale)
+        read, index = _index(table, tracks, passages, present, at, lanes, places, speeds,
+                             sizes, widest, scale)
         if clock:
             t1 = clock()
             ns["index"] += t1 - t0
-        at, s_now, reach_now = read.at, read.s_m, read.reach_m
+        s_now, reach_now = read.s_m, read.reach_m
 
         def sight(vid: str) -> Sighting | None:
             i = at.get(vid)
@@ -396,8 +381,8 @@ def _register(world: SumoWorld, vid: str, options: LoopOptions, dt: float,
 
 
 def _index(table: PassageTable, tracks: Mapping[str, _Track],
-           ahead: dict[str, tuple[Passage, ...]], ids: tuple[str, ...], lanes: list[str],
-           lane_pos_m: list[float], speeds: list[float],
+           ahead: dict[str, tuple[Passage, ...]], ids: tuple[str, ...], at: dict[str, int],
+           lanes: list[str], lane_pos_m: list[float], speeds: list[float],
            sizes: list[tuple[float, float, float, float]], p: GameParams,
            scale: float) -> tuple[_Read, JunctionIndex]:
     """Every vehicle's place on its path, and the junctions it can reach within the horizon of
@@ -420,5 +405,4 @@ def _index(table: PassageTable, tracks: Mapping[str, _Track],
     for i, m, to_start in entries:
         vid = ids[i]
         index.add(vid, tracks[vid].passages[m], to_start)
-    return _Read(ids, dict(zip(ids, range(len(ids)))), lanes, lane_pos_m, speeds, sizes, s,
-                 reach), index
+    return _Read(ids, at, lanes, lane_pos_m, speeds, sizes, s, reach), index

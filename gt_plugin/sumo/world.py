@@ -372,22 +372,17 @@ class SumoWorld:
         """
         if poses:
             return {vid: self.observe(vid) for vid in vehicle_ids}
-        c = self._calls
-        lane, place, speed = c.lane, c.lane_position, c.speed
-        types, nan = self._vehicle_types, math.nan
-        out = {}
-        for vid in vehicle_ids:
-            t = types.get(vid) or self._type(vid)
-            out[vid] = VehicleObservation(vid, lane(vid), place(vid), speed(vid), nan, nan, nan,
-                                          nan, t[0], t[1])
-        return out
+        nan = math.nan
+        return {vid: VehicleObservation(vid, lane, place, speed, nan, nan, nan, nan, t[0], t[1])
+                for vid, lane, place, speed, t in zip(vehicle_ids,
+                                                      *self.observe_columns(vehicle_ids))}
 
     def observe_columns(self, vehicle_ids: Sequence[str]
                         ) -> tuple[list[str], list[float], list[float],
                                    list[tuple[float, float, float, float]]]:
         """Every listed vehicle's lane, place on it [m] and speed [m/s], and its type's (length,
-        width, accel, decel), as columns in the listed order (the loop's read: the same calls as
-        ``observe_all(ids, False)``, without a tuple per vehicle)."""
+        width, accel, decel), as columns in the listed order (the loop's read, without a tuple
+        per vehicle; ``observe_all(ids, False)`` is these, a tuple per vehicle)."""
         c = self._calls
         types, typ = self._vehicle_types, self._type
         return ([*map(c.lane, vehicle_ids)], [*map(c.lane_position, vehicle_ids)],

@@ -31,9 +31,16 @@ def _step(table: PassageTable, tracks: dict[str, _Track], ahead: dict[str, tuple
             table.set_passages(vid, tracks[vid].passages, vid in games)
         table.set_offset(vid, tracks[vid].offsets[lane])
     ids = tuple(vehicles)
-    return _index(table, tracks, ahead, ids, [vehicles[v][0] for v in ids],
+    return _index(table, tracks, ahead, ids, dict(zip(ids, range(len(ids)))),
+                  [vehicles[v][0] for v in ids],
                   [vehicles[v][1] for v in ids], [vehicles[v][2] for v in ids],
                   [(LENGTH_M, 1.8, 0.0, 0.0)] * len(ids), params, 1.0)
+
+
+def _here(read: _Read, vid: str) -> tuple[float, float]:
+    """The vehicle's place and reach [m] in the step's columns."""
+    i = read.at[vid]
+    return read.s_m[i], read.reach_m[i]
 
 
 def _naive(s: float, reach: float) -> tuple[JunctionIndex, tuple[Passage, ...]]:
@@ -61,9 +68,9 @@ def test_the_index_and_the_passages_ahead_are_the_whole_paths_at_every_step():
         lane_pos = s + LENGTH_M / 2  # the centre's place is the front less half the length
         read, index = _step(table, {"v": track}, ahead, {"v": ("L", lane_pos, speed)}, {"v"},
                             params)
-        here = read.here("v")
-        want_index, want_ahead = _naive(here.s_m, here.reach_m)
-        assert abs(here.s_m - s) < 1e-9
+        here = _here(read, "v")
+        want_index, want_ahead = _naive(*here)
+        assert abs(here[0] - s) < 1e-9
         for j in ("J0", "J1", "J2"):
             assert index.at(j) == want_index.at(j), (step, s, j)
         assert ahead["v"] == want_ahead, (step, s)
@@ -91,9 +98,9 @@ def test_only_the_junctions_a_game_vehicle_reaches_are_indexed_with_all_their_oc
 
         read, index = _step(PassageTable(), tracks(), {}, obs, games, params)
         _, everyone = _step(PassageTable(), tracks(), {}, obs, set(ids), params)
-        here = {g: read.here(g) for g in games}
+        here = {g: _here(read, g) for g in games}
         reached = {pas.link.junction for g in games for pas in PASSAGES
-                   if here[g].s_m <= pas.s_end_m + LENGTH_M
-                   and pas.s_start_m - here[g].s_m <= here[g].reach_m}
+                   if here[g][0] <= pas.s_end_m + LENGTH_M
+                   and pas.s_start_m - here[g][0] <= here[g][1]}
         for j in ("J0", "J1", "J2"):
             assert index.at(j) == (everyone.at(j) if j in reached else ()), (j, obs, games)

@@ -28,9 +28,9 @@ def test_the_compiled_index_is_the_python_one_at_every_step_of_real_traffic(monk
     counts = {"steps": 0, "placed": 0, "occupants": 0, "lane_changes": 0}
     lanes_seen: dict[str, str] = {}
 
-    def both(table, tracks, ahead, ids, lanes, lane_pos_m, speeds, sizes, p, scale):
-        read, index = compiled(table, tracks, ahead, ids, lanes, lane_pos_m, speeds, sizes, p,
-                               scale)
+    def both(table, tracks, ahead, ids, at, lanes, lane_pos_m, speeds, sizes, p, scale):
+        read, index = compiled(table, tracks, ahead, ids, at, lanes, lane_pos_m, speeds, sizes,
+                               p, scale)
         rows = []
         for i, vid in enumerate(ids):
             tr = tracks[vid]
