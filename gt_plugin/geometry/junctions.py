@@ -49,6 +49,11 @@ class LinkSource(LaneSource, Protocol):
         lane (the one after it on a chain; empty where the source does not know)."""
         ...
 
+    def approach_lanes(self, junction: str) -> Iterable[str]:
+        """The lanes (not internal ones) that lead into a junction (empty where the source does
+        not know)."""
+        ...
+
 
 @dataclass(frozen=True, eq=False)
 class Link:
@@ -124,6 +129,7 @@ class LinkTable:
         self._links: dict[tuple[str, tuple[str, ...], str], Link] = {}
         self._paths: dict[int, Path] = {}
         self._pairs: dict[tuple[int, int], Conflict | None] = {}
+        self._merging: dict[int, tuple[Link, ...]] = {}
 
     def link(self, from_lane: str, chain: tuple[str, ...], to_lane: str) -> Link:
         """The link from ``from_lane`` through ``chain`` to ``to_lane``."""
@@ -188,6 +194,29 @@ class LinkTable:
             c = Conflict(min(s, end) - start, 0.0, 0.0, (0.0, 0.0))
             self._pairs[key] = c
         return c.s_a
+
+    def merging(self, link: Link) -> tuple[Link, ...]:
+        """The links from the junction's other approach lanes into ``link``'s exit lane (read
+        from the source once per link)."""
+        got = self._merging.get(link.key)
+        if got is None:
+            src = self._src
+            found = []
+            for lane in src.approach_lanes(link.junction):
+                if lane == link.from_lane:
+                    continue
+                for to_lane, via in src.lane_links(lane):
+                    if to_lane != link.to_lane or not via:
+                        continue
+                    chain = [via]
+                    while len(chain) < 8:  # a chain is one or two internal lanes in SUMO
+                        nxt = next((v for t, v in src.lane_links(chain[-1]) if t == to_lane), "")
+                        if not nxt:
+                            break
+                        chain.append(nxt)
+                    found.append(self.link(lane, tuple(chain), to_lane))
+            got = self._merging[link.key] = tuple(found)
+        return got
 
     @property
     def known_conflicts(self) -> Mapping[tuple[int, int], Conflict | None]:

@@ -23,13 +23,18 @@ from typing import Callable, Mapping, NamedTuple, Protocol
 
 from gt_plugin.control import MutualEncounter
 from gt_plugin.geometry import ConflictCache, Path
-from gt_plugin.geometry.junctions import JunctionIndex, LinkTable, Passage, junction_of
+from gt_plugin.geometry.junctions import (JunctionIndex, Link, LinkTable, Occupant, Passage,
+                                          junction_of)
 from gt_plugin.perception.knowledge import EgoKnowledge, Knows, Sighting
 
 __all__ = ["Meeting", "Look", "Scene", "WorldReads", "LinkScene", "PathScene",
            "PairScene", "BLOCKING_SPEED_MPS", "NOTHING_AHEAD"]
 
 BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may block its exit
+# [m/s^2] a vehicle ahead on the ego's link that can stop at its internal junction braking at
+# most this (SUMO's default decel for cars) may be held there
+HOLD_DECEL_MPS2 = 4.5
+HOLD_SLACK_M = 0.5  # [m] a front this close past its internal junction stands there
 _UNSEEN = object()  # a pair of links not in the conflict cache yet
 
 
@@ -265,9 +270,26 @@ class LinkScene:
                 to_exit = mine.s_end_m - (s_me + half)  # ... and to the exit
                 lead = self._reads.leader(gid, to_exit + 2 * length + 10.0)
                 ahead_of_it = get(lead[0]) if lead is not None else None
-                if lead is not None and lead[1] > to_start and ahead_of_it is not None \
-                        and ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
-                    room = lead[1] - to_exit
+                if lead is not None and lead[1] > to_start and ahead_of_it is not None:
+                    if ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
+                        room = lead[1] - to_exit
+                    elif mlink.chain and ahead_of_it.lane_id == mlink.chain[0]:
+                        # ahead on the ego's own link, before the internal junction where the
+                        # world may hold it: while it can still stop there, and the ego queued
+                        # behind it would stand beside a way merging into its exit lane (whose
+                        # drivers SUMO does not stop for a car on another internal lane), the
+                        # room is what it would leave standing there (cologne1_unsig 30%, seed
+                        # 0: a leader so held went from 6.5 m/s to rest in 1.3 s, the ego saw it
+                        # slow too late to stop at the line, queued behind it beside a merging
+                        # left turn and was hit)
+                        held = _ahead_to_wait_m(at(mlink.junction), lead[0], mlink,
+                                                ahead_of_it.length_m)
+                        v = ahead_of_it.speed_mps
+                        if held > -HOLD_SLACK_M and v * v <= 2 * HOLD_DECEL_MPS2 * (
+                                held + HOLD_SLACK_M):
+                            front = lead[1] + held - to_start  # its front there, past the start
+                            if self._beside_a_merge(mlink, front - length, front):
+                                room = lead[1] + held - to_exit
             my_state = None
             me_seen = None
             for occ in at(mlink.junction):
@@ -344,6 +366,16 @@ class LinkScene:
                                                       tb + c.s_b, c.angle_rad))
         return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap,
                     gap_speed)
+
+    def _beside_a_merge(self, link: Link, rear_m: float, front_m: float) -> bool:
+        """Whether a car from ``rear_m`` to ``front_m`` along ``link``'s chain stands within
+        the band of a link from another approach lane into the same exit lane."""
+        links = self._links
+        for other in links.merging(link):
+            c = links.conflict(link, other)
+            if c is not None and c.s_a - c.band_a[0] < front_m and rear_m < c.s_a + c.band_a[1]:
+                return True
+        return False
 
     def _across(self, ego: EgoKnowledge, other: Sighting, d_me: float,
                 d_other: float) -> tuple[bool | None, bool | None]:
@@ -460,3 +492,13 @@ class PairScene:
                        if self._sightings[a].known and self._sightings[b].known)
         return Look(tuple(Meeting(oid, d[me], d[oid], self._angle(me, oid)) for oid in others),
                     mutual)
+
+
+def _ahead_to_wait_m(occupants: tuple[Occupant, ...], vehicle_id: str, link: Link,
+                     length_m: float) -> float:
+    """The front of ``vehicle_id``, inside on ``link``, to the link's internal junction [m]
+    (NaN: not among the junction's occupants on that link, or no internal junction)."""
+    for occ in occupants:
+        if occ.vehicle_id == vehicle_id and occ.passage.link is link:
+            return link.wait_m - (length_m / 2 - occ.to_start_m)
+    return math.nan

@@ -52,6 +52,11 @@ class NetLanes:
         """Not read from the file (the placement needs no right of way): none."""
         return ()
 
+    def approach_lanes(self, junction: str) -> Sequence[str]:
+        """The lanes of the edges (not internal ones) that lead into a junction."""
+        return [ln.getID() for e in self._net.getNode(junction).getIncoming()
+                if not e.getID().startswith(":") for ln in e.getLanes()]
+
     def edge_lanes(self, edge_id: str) -> Sequence[str]:
         return [ln.getID() for ln in self._net.getEdge(edge_id).getLanes()]
 

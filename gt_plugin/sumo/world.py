@@ -524,6 +524,15 @@ class SumoWorld:
         except self._ls.TraCIException:
             return ()
 
+    def approach_lanes(self, junction: str) -> tuple[str, ...]:
+        """The lanes of the edges (not internal ones) that lead into a junction
+        (``junction.getIncomingEdges``); none for a junction SUMO does not know."""
+        try:
+            edges = self._ls.junction.getIncomingEdges(junction)
+        except self._ls.TraCIException:
+            return ()
+        return tuple(lane for e in edges if not e.startswith(":") for lane in self.edge_lanes(e))
+
     def link_states(self, from_lane: str) -> dict[str, str]:
         """The current state of each signalised link leaving a lane (to lane -> SUMO's state
         letter; links no light controls may be left out).

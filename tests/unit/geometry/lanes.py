@@ -27,3 +27,9 @@ class HandMadeLanes:
 
     def edge_lanes(self, edge: str) -> list[str]:
         return [edge]
+
+    def approach_lanes(self, junction: str) -> list[str]:
+        """The lanes (not internal ones) with a link through one of the junction's lanes."""
+        prefix = f":{junction}_"
+        return [lane for lane, links in self.links.items() if not lane.startswith(":")
+                and any(via.startswith(prefix) for _, via in links)]

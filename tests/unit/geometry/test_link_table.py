@@ -108,3 +108,39 @@ def test_approachers_less_than_a_metre_from_the_junction_are_still_one_per_lane(
     idx.add("front", p, near)
     assert [o.vehicle_id for o in idx.at("c")] == ["front"]
     assert math.isclose(idx.at("c")[0].to_start_m, near)
+
+
+class Merges(Junction):
+    """The crossing, plus a W_in -> N_out left turn and an S_in -> N_out through a split chain
+    (two internal lanes, as SUMO's ``via``), and a lane that leads elsewhere."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.shape.update({
+            ":c_8_0": [(-4.2, -1.6), (-1.0, -1.0)], ":c_8_1": [(-1.0, -1.0), (1.6, 4.2)],
+            "X_in": [(-60.0, 30.0), (-30.0, 30.0)], ":x_0_0": [(-30.0, 30.0), (-20.0, 30.0)],
+            "X_out": [(-20.0, 30.0), (10.0, 30.0)],
+        })
+        self.links = {k: list(v) for k, v in self.links.items()}
+        self.links["W_in"] = self.links.get("W_in", []) + [("N_out", ":c_8_0")]
+        self.links[":c_8_0"] = [("N_out", ":c_8_1")]
+        self.links[":c_8_1"] = [("N_out", "")]
+        self.links["X_in"] = [("X_out", ":x_0_0")]
+        self.links[":x_0_0"] = [("X_out", "")]
+
+
+def test_the_links_merging_into_a_links_exit_come_from_the_other_approach_lanes_only():
+    """Into N_out: S_in's through link and W_in's left turn (its chain of two lanes); from
+    S_in's point of view only W_in's turn merges (its own lane's links are not merging, nor
+    are links to other exits or of other junctions); asked again, the same links."""
+    src = Merges()
+    table = LinkTable(src)
+    sn = _link(table, src, "S_in", "N_out").link
+    got = table.merging(sn)
+    assert [(m.from_lane, m.chain, m.to_lane) for m in got] == [
+        ("W_in", (":c_8_0", ":c_8_1"), "N_out")]
+    assert got[0].wait_m == pytest.approx(math.dist((-4.2, -1.6), (-1.0, -1.0)))
+    assert table.merging(sn) is got
+    turn = got[0]
+    assert [(m.from_lane, m.to_lane) for m in table.merging(turn)] == [("S_in", "N_out")]
+    assert table.merging(turn)[0] is sn  # interned: the link the paths use
