@@ -87,9 +87,15 @@ light, one on a green with priority (``G``) and the other on a permissive green 
 across the oncoming stream), the light has settled who goes (:func:`signal_priority`): the one on
 ``g`` gives way as to one of the world's drivers (:class:`GiveWay`, inside the junction too), and
 the one on ``G`` counts on that while the other, in the junction or not yet, can still stop
-comfortably where its give-way stops it (it is no partner and its filter does not guard it);
-the one on ``g`` always guards (its filter never counts on the other deferring), so one filter
-still keeps them apart. Before this rule the pair played the game like any two, and the game
+comfortably where its give-way stops it and is not in the ``G`` car's way already (its zone as
+the filter measures it, the lanes' own band where measured): then it is no partner and the
+``G`` car's filter does not guard it, while the one on ``g`` guards (its filter does not count on
+the other deferring), so one filter still keeps them apart. Once the turner cannot give way any
+more, both know it from the same states, and the pair's usual one-guard rule (a hierarchy, else
+the one clearly first) settles which of the two keeps out of the other's way: before that rule a
+turner standing inside the junction in a green stream's zone (cologne3, 100%, seed 0) guarded a
+car of that stream that did not guard it, found nothing safe and left soonest into the path of
+another. Before this rule the pair played the game like any two, and the game
 gave the turner a share of the green the light gives the stream: on ingolstadt1 at 100% the
 through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs/traffic.md).
 
@@ -375,7 +381,8 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
     """One that will give way to the ego: a driver of the world by the world's rules
     (:func:`world_yields`), or a game vehicle of this policy on a permissive green against the
     ego's green (:func:`signal_priority`) that can still stop comfortably where its own
-    :class:`GiveWay` stops it, before the ego's way (half a metre to spare). It does not ask
+    :class:`GiveWay` stops it, before the ego's way (half a metre to spare), and is not in that
+    way already (:func:`_stops_where_it_gives_way`). It does not ask
     whether the turner sees the ego (``ego_seen``): where it does not, neither guards the other
     (docs/robustness.md, where the guarantee ends)."""
     if not e.other_is_game:
@@ -385,10 +392,33 @@ def yields_to_me(view: EgoView, e: Encounter, policy_name: str) -> bool:
 
 def _stops_where_it_gives_way(view: EgoView, e: Encounter) -> bool:
     """The other can still stop comfortably (``COMFORT_DECEL_MPS2``) where its own
-    :class:`GiveWay` stops it before the ego's way, half a metre to spare."""
-    stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
-    # its own give-way room, seen from the ego, less _stop_within's half metre
-    room = _give_way_room_m(e.other_distance_m, e.other_length_m, view.width_m) - 0.5
+    :class:`GiveWay` stops it before the ego's way, half a metre to spare, and is not in the
+    ego's way already (its centre within the reach of its zone, the lanes' own band where
+    measured, as the safety filter measures it)."""
+    reach, _ = zone_reach_m(e.other_length_m, e.other_width_m, view.width_m,
+                            e.crossing_angle_rad, e.other_band_m)
+    return _gives_way_before(e.other_speed_mps, e.other_distance_m, e.other_length_m,
+                             view.width_m, reach)
+
+
+def _ego_gives_way(view: EgoView, e: Encounter) -> bool:
+    """:func:`_stops_where_it_gives_way` of the ego, as the other computes it from the same
+    states."""
+    reach, _ = zone_reach_m(view.length_m, view.width_m, e.other_width_m,
+                            e.crossing_angle_rad, e.ego_band_m)
+    return _gives_way_before(view.speed_mps, e.ego_distance_m, view.length_m, e.other_width_m,
+                             reach)
+
+
+def _gives_way_before(speed_mps: float, distance_m: float, length_m: float,
+                      other_width_m: float, reach_m: float) -> bool:
+    """A car ``distance_m`` (its centre) from the conflict point can still stop comfortably
+    where :class:`GiveWay` stops it, and is not within ``reach_m`` of the point (its zone)."""
+    if distance_m < reach_m:
+        return False  # in the way already: too late to give way (cologne3 100%, seed 0)
+    stop = stopping_distance_m(speed_mps, COMFORT_DECEL_MPS2)
+    # its own give-way room, less _stop_within's half metre
+    room = _give_way_room_m(distance_m, length_m, other_width_m) - 0.5
     return room > stop + 0.5
 
 
@@ -1030,8 +1060,12 @@ class SafetyFilter:
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False
         light = signal_priority(e, self.policy_name)
-        if light is not None:
-            return not light  # the light settles who guards: the one on a permissive green
+        # the light settles who guards while the turner can still give way: the turner; once it
+        # is in the way or cannot stop before it, the pair's usual rule below
+        if light is True and _stops_where_it_gives_way(view, e):
+            return False
+        if light is False and _ego_gives_way(view, e):
+            return True
         mine, theirs = self.role, e.other_role
         if {mine, theirs} == {"leader", "follower"}:
             return theirs == "leader"
@@ -1049,8 +1083,13 @@ class SafetyFilter:
         the nearer of the two (module docstring)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False  # no such filter, or it cannot see the ego
-        if signal_priority(e, self.policy_name) is False:
-            return False  # the light gives the other right of way: the ego guards, not it
+        if signal_priority(e, self.policy_name) is False and _ego_gives_way(view, e):
+            # the light gives the other right of way: the ego guards, not it, while the ego can
+            # still give way (the other's yields_to_me); once the ego is in its way or cannot
+            # stop before it, the other guards it too, and the pair's usual rule below settles
+            # which of the two keeps out (cologne3 100%, seed 0: a turner standing inside a
+            # green stream's zone guarded it, found nothing safe and left into another's)
+            return False
         mine, theirs = self.role, e.other_role
         if {mine, theirs} == {"leader", "follower"}:
             return mine == "leader"

@@ -163,15 +163,26 @@ def test_at_rest_the_promise_gives_way_to_the_old_last_resort():
             filter_command(rest, accel, ACTIONS, DT, es, A_MAX, B_MAX, opts)
 
 
-def test_at_a_light_the_car_on_the_permissive_green_guards_and_so_counts_on_nobody():
+def test_at_a_light_the_turner_guards_and_counts_on_nobody_while_it_can_give_way():
     from gt_plugin.control.safe import SafetyFilter
     from gt_plugin.paramsets import load_params
 
     view, (first, third) = _between_two()
     f = SafetyFilter(load_params("full-scale").base, "", "safe")
-    # the nearer car on `g` against the ego on `G` guards the ego: it does not count on it
-    assert not f._counts_on_me(view, first._replace(ego_signal="G", other_signal="g"))
-    # the farther car on `G` against the ego on `g` does not guard it: it counts on the ego
-    assert f._counts_on_me(view, third._replace(ego_signal="g", other_signal="G"))
+    # a car on `g` against the ego on `G` that can still give way (12 m out, slow) guards the
+    # ego: it does not count on it, nearer or not
+    assert not f._counts_on_me(view, first._replace(ego_signal="G", other_signal="g",
+                                                    other_distance_m=12.0, ego_distance_m=6.0))
+    # the ego on `g` that can still give way to the farther car on `G`: that car counts on it
+    stopping = view._replace(speed_mps=0.5)
+    far_out = third._replace(ego_signal="g", other_signal="G", ego_distance_m=12.0,
+                             other_distance_m=20.0)
+    assert f._counts_on_me(stopping, far_out)
+    # once the turner cannot give way (the first: 5.4 m from its point at 1.1 m/s, nearer than
+    # its give-way room), nearness settles it as between any two: the nearer counts on the ego
+    assert f._counts_on_me(view, first._replace(ego_signal="G", other_signal="g"))
+    # the ego on `g` past its point (the third's state): it is the nearer, the third does not
+    # count on it
+    assert not f._counts_on_me(view, third._replace(ego_signal="g", other_signal="G"))
     # both on `G`: the light settles nothing, nearness does
     assert f._counts_on_me(view, first._replace(ego_signal="G", other_signal="G"))

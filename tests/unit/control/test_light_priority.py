@@ -1,8 +1,9 @@
 """A light's right of way between two game vehicles of the ``safe`` policy (``safe.py``, "A
 light's right of way among game vehicles"): the one on a permissive green (``g``) gives way to
 the one on a green with priority (``G``), the one on ``G`` counts on it only while the other,
-in the junction or not yet, can still stop comfortably, and the one on ``g`` always guards (world
-units: 4 m x 2 m cars, 10 world metres per QCar metre)."""
+in the junction or not yet, can still stop comfortably and is not in its zone yet, and the one on
+``g`` guards while it can so give way; after that the pair's usual one-guard rule settles it
+(world units: 4 m x 2 m cars, 10 world metres per QCar metre)."""
 
 from __future__ import annotations
 
@@ -101,19 +102,71 @@ def test_the_permissive_turner_gives_way_to_the_green_inside_the_junction_too():
 @settings(max_examples=300, deadline=None)
 @given(d_g=st.floats(0.5, 60.0), d_p=st.floats(0.5, 60.0), v_g=st.floats(0.0, 15.0),
        v_p=st.floats(0.0, 15.0), inside=st.booleans(),
-       role=st.sampled_from(["-", "leader", "follower", "auto"]))
+       role=st.sampled_from(["-", "leader", "follower", "auto"]),
+       band=st.one_of(st.none(), st.tuples(st.floats(0.0, 12.0), st.floats(0.0, 12.0))))
 def test_one_of_the_pair_always_guards(d_g: float, d_p: float, v_g: float, v_p: float,
-                                       inside: bool, role: str) -> None:
-    """Whatever their states and roles, the turner on ``g`` guards the one on ``G``; where the
-    one on ``G`` does not guard the turner, the turner is one that can still stop comfortably."""
+                                       inside: bool, role: str,
+                                       band: tuple[float, float] | None) -> None:
+    """Whatever their states, roles and the turner's band: one of the two guards the other.
+    While the turner can still give way (stop comfortably where its give-way stops it, not in
+    the green car's zone yet) the light settles it: the turner guards, the green car does not;
+    where the green car does not guard the turner, the turner can so give way."""
     other_role = {"leader": "follower", "follower": "leader"}.get(role, role)
-    green_sees = _enc(d_g, d_p, v_p, "G", "g", other_inside=inside, other_role=other_role)
-    turner_sees = _enc(d_p, d_g, v_g, "g", "G", ego_inside=inside, other_role=role)
-    green, turner = _view(v_g, green_sees), _view(v_p, turner_sees)
+    green_sees = _enc(d_g, d_p, v_p, "G", "g", other_inside=inside, other_role=other_role,
+                      other_band_m=band)
+    turner_sees = _enc(d_p, d_g, v_g, "g", "G", ego_inside=inside, other_role=role,
+                       ego_band_m=band)
+    green_sees = green_sees._replace(other_id="p")
+    turner_sees = turner_sees._replace(other_id="g")
+    green = _view(v_g, green_sees)._replace(vehicle_id="g")
+    turner = _view(v_p, turner_sees)._replace(vehicle_id="p")
     f_green = SafetyFilter(P, role, SAFE)
     f_turner = SafetyFilter(P, other_role, SAFE)
     a, b = 10.0, 8.0
-    assert not f_turner._defers_to_me(turner, turner_sees, a, b)
-    assert not yields_to_me(turner, turner_sees, SAFE)
-    if yields_to_me(green, green_sees, SAFE):
+    assert not yields_to_me(turner, turner_sees, SAFE)  # the green car never gives way
+    turner_can = yields_to_me(green, green_sees, SAFE)
+    green_guards = not turner_can and not f_green._defers_to_me(green, green_sees, a, b)
+    turner_guards = not f_turner._defers_to_me(turner, turner_sees, a, b)
+    assert green_guards or turner_guards
+    if turner_can:
+        assert turner_guards and not green_guards
+        reach = max(L / 2 + W / 2, (band[0] + L / 2) if band else 0.0)  # no smaller than this
         assert d_p - (L + W) / 2 - L / 2 - 0.5 > v_p * v_p / (2 * COMFORT_DECEL_MPS2)
+        assert d_p >= reach - 1e-9
+    # where one does not guard the other, the other knows it is counted on (its fallback
+    # keeps out of the first one's way; counting on it is the wider of the two tests)
+    if not green_guards:
+        assert f_turner._counts_on_me(turner, turner_sees)
+    if not turner_guards:
+        assert f_green._counts_on_me(green, green_sees)
+
+
+def test_a_turner_already_in_the_green_cars_way_is_guarded_by_it_and_stays():
+    """cologne3 at 100%, seed 0, t = 187.8 s (full scale, 5 m x 1.8 m cars, 160 degrees, the
+    lanes' bands as measured there): the turner on ``g`` stands inside the junction 4.6 m from
+    its point with a car on ``G`` (its band 5.75 m before the point: the turner is in its way)
+    coming at 5.3 m/s from 38.9 m. It cannot give way any more, so the green car guards it
+    (it can still stop comfortably) and the turner, clearly first, does not guard the green car:
+    at rest it keeps its braking. Before, the green car counted on it giving way, the turner
+    guarded the green car, found nothing safe and left soonest into another stream's way."""
+    from gt_plugin.paramsets import load_params
+
+    base = load_params("full-scale").base
+    lo, wo = 5.0, 1.8
+    turner_sees = Encounter("green", 4.6, 38.9, 5.26, math.radians(160), lo, wo,
+                            other_is_game=True, other_policy=SAFE, ego_signal="g",
+                            other_signal="G", ego_inside=True, other_inside=False,
+                            ego_band_m=(5.75, 3.0), other_band_m=(3.0, 5.75))
+    green_sees = Encounter("turner", 38.9, 4.6, 0.2, math.radians(160), lo, wo,
+                           other_is_game=True, other_policy=SAFE, ego_signal="G",
+                           other_signal="g", ego_inside=False, other_inside=True,
+                           ego_band_m=(3.0, 5.75), other_band_m=(5.75, 3.0))
+    turner = EgoView("turner", 0.2, lo, wo, 1.0, 2.6, 4.5, (turner_sees,), time_s=0.0)
+    green = EgoView("green", 5.26, lo, wo, 1.0, 2.6, 4.5, (green_sees,), time_s=0.0)
+    a, b = 2.6, 4.5
+    assert not yields_to_me(green, green_sees, SAFE)  # too late to give way: in its way
+    assert not SafetyFilter(base, "", SAFE)._defers_to_me(green, green_sees, a, b)  # it guards
+    assert SafetyFilter(base, "", SAFE)._defers_to_me(turner, turner_sees, a, b)
+    d = _draft(-1.0, turner_sees)
+    SafetyFilter(base, "", SAFE).apply(turner, d)
+    assert d.accel_mps2 == -1.0 and d.note == ""  # it stays at rest
