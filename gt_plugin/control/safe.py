@@ -45,6 +45,14 @@ mode 55 lets the game's vehicles do it, and one standing inside blocks every cro
 ``safe`` vehicle whose exit has no room for it (``EgoView.exit_room_m`` below its length) stops
 before the junction if it still can (``note = "keep clear"``).
 
+**Let the other in** (:class:`LetIn`). Two cars before a junction, each on the approach lane
+the other's way takes (a lane change each still has to make), block each other's change; SUMO's
+lane-change model would slow one of them, the game's command does not. The one behind (a tie to
+the smaller id) drops back, braking at most comfortably, until it could stop ``LET_IN_GAP_M``
+behind the other's rear (``EgoView.swap_room_m``, ``note = "let in"``): the one ahead changes
+first, then the one behind. Without it two such cars drove side by side to their lanes' end and
+stood there to the end (random at 100%, seed 1: 15 stalled).
+
 **Follow the one merged ahead** (:class:`FollowMerged`). Where two ways end on one lane, a
 vehicle whose centre is past the merge point and further along than the ego's is ahead of it:
 the ego follows it (its filter keeps it able to stop behind the disc around the other's
@@ -711,6 +719,40 @@ class KeepClear:
         draft.note = "keep clear"
 
 
+LET_IN_GAP_M = 3.0  # [m] room left before the rear of a car changing in (SUMO's minGap 2.5, + 0.5)
+
+
+@dataclass(frozen=True)
+class LetIn:
+    """Two cars before a junction, each on the approach lane the other's way takes, block each
+    other's lane change: the one behind drops back, braking at most comfortably
+    (``COMFORT_DECEL_MPS2``), until it could stop ``LET_IN_GAP_M`` behind the other's rear,
+    and so leaves the other room to change in ahead of it (``note = "let in"``;
+    ``EgoView.swap_room_m``).
+
+    Why: SUMO's lane-change model makes room for such a change by slowing one of the two; the
+    game's command leaves its speed to the game, and the two drove side by side at one speed to
+    their lanes' end, where each stood beside the other's gap to the end (random at 100%, seed 1:
+    15 stalled behind them, SUMO's own run none). The one ahead changes, then the one behind
+    (its target lane is free once the other has left it)."""
+
+    dt_s: float
+    name: str = "let in"
+    acts_alone: ClassVar[bool] = True
+
+    def apply(self, view: EgoView, draft: Draft) -> None:
+        room = view.swap_room_m
+        if room == math.inf:
+            return
+        b = min(COMFORT_DECEL_MPS2, view.max_decel_mps2)
+        # within_room keeps a metre of its own
+        cap = max(within_room(view, draft.accel_mps2, room - LET_IN_GAP_M + 1.0, self.dt_s, b),
+                  -b)
+        if cap < draft.accel_mps2:
+            draft.accel_mps2 = cap
+            draft.note = "let in"
+
+
 def _stop_within(view: EgoView, front_m: float) -> float | None:
     """The acceleration that stops the ego within ``front_m`` of its front (less half a metre), or
     None if it cannot any more (it would need more than its decel)."""
@@ -1126,6 +1168,6 @@ def safe_rules(controller: Controller, options: SafeOptions, name: str = "safe")
     _insert(rules, PlayGame, CruiseAtDesired(params.dt_s))
     k = next(n for n, r in enumerate(rules) if isinstance(r, FollowDiverging))
     rules[k] = FollowDivergingWithin(params)
-    rules += [KeepClear(), GiveWay(name, params.dt_s), WaitOutside(),
+    rules += [KeepClear(), LetIn(params.dt_s), GiveWay(name, params.dt_s), WaitOutside(),
               SafetyFilter(params, controller.role, name, options.safety)]
     return rules

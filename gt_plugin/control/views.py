@@ -200,6 +200,11 @@ class EgoView(NamedTuple):
         [m/s] (SUMO caps a commanded speed at the lane's limit times the vehicle's speed factor:
         a turn's internal lane is often far slower than the approach); inf where none binds.
         The paper policy ignores it.
+    swap_room_m
+        Before a junction, with a lane change still to make onto the approach lane its path
+        takes: the gap from its front to the rear of a vehicle beside or ahead of it on that
+        lane that must change onto the ego's lane [m] (negative while they overlap); inf if none,
+        or if the ego is the one ahead. The paper policy ignores it.
     """
 
     vehicle_id: str
@@ -221,6 +226,7 @@ class EgoView(NamedTuple):
     brake_decel_mps2: float = math.inf
     diverging_speed_mps: float = math.nan
     v_max_mps: float = math.inf
+    swap_room_m: float = math.inf
 
 
 class Decision(NamedTuple):

@@ -86,6 +86,11 @@ class Link:
         first (:meth:`LinkSource.link_foes`: lane by lane) through an internal lane of the second
         (:meth:`LinkSource.internal_foes` of the chain's second lane: link by link) holds it;
         both empty without an internal junction.
+    approach_lane
+        The lane SUMO enters the chain from: ``from_lane`` where SUMO has this connection, else
+        the lane of the same edge that has it (a path built for a lane change still to make
+        starts on the lane the vehicle is on, through the chain of the lane it must change to);
+        '' where no lane of that edge has it.
     """
 
     key: int
@@ -98,6 +103,7 @@ class Link:
     signalised: bool
     wait_m: float = math.nan
     wait_foes: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
+    approach_lane: str = ""
 
 
 class Passage(NamedTuple):
@@ -143,7 +149,7 @@ class LinkTable:
                       major, signalised, wait,
                       (frozenset(self._src.link_foes(from_lane, to_lane)),
                        frozenset(self._src.internal_foes(chain[1]))) if len(chain) > 1
-                      else (frozenset(), frozenset()))
+                      else (frozenset(), frozenset()), self._approach_lane(from_lane, chain[0]))
             self._links[k] = ln
         return ln
 
@@ -194,6 +200,18 @@ class LinkTable:
             c = Conflict(min(s, end) - start, 0.0, 0.0, (0.0, 0.0))
             self._pairs[key] = c
         return c.s_a
+
+    def _approach_lane(self, from_lane: str, first_internal: str) -> str:
+        """The lane of ``from_lane``'s edge whose connection runs through ``first_internal``."""
+        src = self._src
+        if any(via == first_internal for _, via in src.lane_links(from_lane)):
+            return from_lane
+        if from_lane.startswith(":"):
+            return ""
+        for lane in src.edge_lanes(src.lane_edge(from_lane)):
+            if lane != from_lane and any(via == first_internal for _, via in src.lane_links(lane)):
+                return lane
+        return ""
 
     def merging(self, link: Link) -> tuple[Link, ...]:
         """The links from the junction's other approach lanes into ``link``'s exit lane (read

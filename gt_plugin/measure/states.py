@@ -9,8 +9,8 @@ Pure (no simulator). The states, in the order of the legend (``docs/sumo.md``):
 - :data:`YIELDING`: in a game and slowing or waiting for it: a negative command, a zero command
   at a standstill, held, giving way to a world driver with right of way (``note = "give way"``),
   keeping a junction clear (``"keep clear"``), waiting at its stop line where SUMO would hold
-  it inside in another way (``"wait outside"``), or waiting its turn in a deadlock group
-  (``"yield"``);
+  it inside in another way (``"wait outside"``), dropping back to let a car change lanes in
+  ahead of it (``"let in"``), or waiting its turn in a deadlock group (``"yield"``);
 - :data:`STALLED`: it has stood still in a game for :data:`STALL_S` or longer and no rule says
   why it waits (the paper's mutual yielding that lasts, or a command SUMO does not let it carry
   out); a vehicle that gives way, keeps a junction clear or waits its turn is yielding, however
@@ -44,7 +44,7 @@ DECISION_STATES: Final = (FREE, GOING, YIELDING, STALLED, DEADLOCK_BREAKING)
 STALL_S: Final = 1.0
 
 # the notes of a rule that waits
-_WAITS: Final = frozenset({"yield", "give way", "keep clear", "wait outside"})
+_WAITS: Final = frozenset({"yield", "give way", "keep clear", "wait outside", "let in"})
 _PRIORITY: Final = "priority"
 # every note a policy's rules write (a test reads the rules for them); another is still engaged
 KNOWN_NOTES: Final = frozenset({"", _PRIORITY, "filter"}) | _WAITS

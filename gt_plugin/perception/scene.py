@@ -118,6 +118,10 @@ class Look(NamedTuple):
     diverging_gap_m, diverging_speed_mps
         Its front to the rear of a vehicle that left its approach lane on another link and is
         still in its way (inf: none), and that vehicle's speed (NaN: none).
+    swap_room_m
+        Its front to the rear of a vehicle beside or ahead of it on the approach lane its path
+        takes (a lane change it still has to make) that must change onto its own lane: the two
+        block each other's change (inf: none, or the ego is the one ahead).
     """
 
     meetings: tuple[Meeting, ...]
@@ -126,6 +130,7 @@ class Look(NamedTuple):
     exit_room_m: float = math.inf
     diverging_gap_m: float = math.inf
     diverging_speed_mps: float = math.nan
+    swap_room_m: float = math.inf
 
 
 NOTHING_AHEAD = Look(())
@@ -252,6 +257,7 @@ class LinkScene:
         conflict, known = links.conflict, links.known_conflicts
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap, gap_speed = math.inf, math.inf, math.inf, math.nan
+        swap = math.inf
         # inside a junction: its centre past the start, or its front on one of that junction's
         # internal lanes (not another's: two junctions in a row)
         my_junction = junction_of(ego.lane_id) if ego.lane_id.startswith(":") else None
@@ -290,6 +296,9 @@ class LinkScene:
                             front = lead[1] + held - to_start  # its front there, past the start
                             if self._beside_a_merge(mlink, front - length, front):
                                 room = lead[1] + held - to_exit
+                target = mlink.approach_lane
+                if target and target != ego.lane_id:  # a lane change still to make
+                    swap = self._swap_room_m(gid, ego.lane_id, mlink, to_start)
             my_state = None
             me_seen = None
             for occ in at(mlink.junction):
@@ -350,7 +359,7 @@ class LinkScene:
         if not found:
             if ahead == math.inf and gap == math.inf:
                 return NOTHING_AHEAD
-            return Look((), (), ahead, room, gap, gap_speed)
+            return Look((), (), ahead, room, gap, gap_speed, swap)
         mutual = []
         if len(found) > 1:
             items = list(found.values())
@@ -365,7 +374,30 @@ class LinkScene:
                         mutual.append(MutualEncounter(ma.other_id, mb.other_id, ta + c.s_a,
                                                       tb + c.s_b, c.angle_rad))
         return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap,
-                    gap_speed)
+                    gap_speed, swap)
+
+    def _swap_room_m(self, ego_id: str, lane: str, link: Link, front_to_start_m: float
+                     ) -> float:
+        """The ego on ``lane`` must still change to ``link``'s approach lane: its front to the
+        rear of the nearest car on that lane, not ahead of it, that must change to ``lane``
+        (they block each other's change: random 100%, seed 1, two such cars drove side by side
+        to their lanes' end and stood there to the end, 15 stalled behind them); inf where
+        none, or where the ego is the one ahead (a tie goes to the smaller id)."""
+        best = math.inf
+        target = link.approach_lane
+        for occ in self._index.at(link.junction):
+            olink = occ.passage.link
+            if occ.to_start_m <= 0 or olink.approach_lane != lane or olink.from_lane != target:
+                continue
+            other = self.sighting(occ.vehicle_id)
+            if other.lane_id != target:
+                continue
+            o_front = occ.to_start_m - other.length_m / 2  # its front to the stop line
+            if o_front > front_to_start_m or (o_front == front_to_start_m
+                                              and ego_id < occ.vehicle_id):
+                continue  # the ego is ahead: the other lets it in
+            best = min(best, front_to_start_m - (o_front + other.length_m))
+        return best
 
     def _beside_a_merge(self, link: Link, rear_m: float, front_m: float) -> bool:
         """Whether a car from ``rear_m`` to ``front_m`` along ``link``'s chain stands within

@@ -93,4 +93,4 @@ def view_of(scene: Scene, ego: EgoKnowledge, scale: float, time_s: float,
                    look.diverging_gap_m if knows.approach_lane else math.inf,  # diverging_gap
                    uncertainty, ego.brake_delay_s, ego.brake_decel_mps2,
                    look.diverging_speed_mps if knows.approach_lane else math.nan,
-                   ego.v_max_mps)
+                   ego.v_max_mps, look.swap_room_m if knows.approach_lane else math.inf)

@@ -267,7 +267,7 @@ def test_the_safe_policy_adds_its_rules_around_the_papers():
                      "inflate safety",
                      "within reach", "break deadlocks", "play the game",
                      "cruise at the desired speed", "hold", "limits",
-                     "follow diverging", "keep clear", "give way", "wait outside",
+                     "follow diverging", "keep clear", "let in", "give way", "wait outside",
                      "safety filter"]
 
 
