@@ -47,8 +47,9 @@ before the junction if it still can (``note = "keep clear"``).
 
 **Let the other in** (:class:`LetIn`). Two cars before a junction, each on the approach lane
 the other's way takes (a lane change each still has to make), block each other's change; SUMO's
-lane-change model would slow one of them, the game's command does not. The one behind (a tie to
-the smaller id) drops back, braking at most comfortably, until it could stop ``LET_IN_GAP_M``
+lane-change model would slow one of them, the game's command does not. The one behind (side by
+side: the one with the larger id; toward game cars only, on lanes side by side) drops back,
+braking at most comfortably, until it could stop ``LET_IN_GAP_M``
 behind the other's rear (``EgoView.swap_room_m``, ``note = "let in"``): the one ahead changes
 first, then the one behind. Without it two such cars drove side by side to their lanes' end and
 stood there to the end (random at 100%, seed 1: 15 stalled).
@@ -100,10 +101,12 @@ the filter measures it, the lanes' own band where measured): then it is no partn
 ``G`` car's filter does not guard it, while the one on ``g`` guards (its filter does not count on
 the other deferring), so one filter still keeps them apart. Once the turner cannot give way any
 more, both know it from the same states, and the pair's usual one-guard rule (a hierarchy, else
-the one clearly first) settles which of the two keeps out of the other's way: before that rule a
-turner standing inside the junction in a green stream's zone (cologne3, 100%, seed 0) guarded a
-car of that stream that did not guard it, found nothing safe and left soonest into the path of
-another. Before this rule the pair played the game like any two, and the game
+the one clearly first) settles which of the two keeps out of the other's way: before that rule
+a turner standing inside the junction in a green stream's zone (cologne3, 100%, seed 0) still
+guarded, by the light, a car of that stream that guarded it too (it could no longer give way),
+found nothing safe and left soonest into the path of another. (The same test of giving way
+serves the road's right of way, :func:`waits_at_its_line`: a minor car already within the
+major car's zone is a partner of its game.) Before this rule the pair played the game like any two, and the game
 gave the turner a share of the green the light gives the stream: on ingolstadt1 at 100% the
 through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs/traffic.md).
 
@@ -724,11 +727,11 @@ LET_IN_GAP_M = 3.0  # [m] room left before the rear of a car changing in (SUMO's
 
 @dataclass(frozen=True)
 class LetIn:
-    """Two cars before a junction, each on the approach lane the other's way takes, block each
-    other's lane change: the one behind drops back, braking at most comfortably
+    """Two game cars before a junction, on lanes side by side, each on the approach lane the
+    other's way takes, block each other's lane change: the one behind (side by side, the one
+    with the larger id; ``EgoView.swap_room_m``) drops back, braking at most comfortably
     (``COMFORT_DECEL_MPS2``), until it could stop ``LET_IN_GAP_M`` behind the other's rear,
-    and so leaves the other room to change in ahead of it (``note = "let in"``;
-    ``EgoView.swap_room_m``).
+    and so leaves the other room to change in ahead of it (``note = "let in"``).
 
     Why: SUMO's lane-change model makes room for such a change by slowing one of the two; the
     game's command leaves its speed to the game, and the two drove side by side at one speed to
@@ -1095,10 +1098,12 @@ class SafetyFilter:
     def _counts_on_me(self, view: EgoView, e: Encounter) -> bool:
         """A partner the ego guards that, by the same shared rule, may take itself for the first
         of the pair and so not guard the ego: one that runs this policy and sees the ego, and
-        has the light's right of way over it (``signal_priority``: then it does not guard the
-        ego, and where the ego has it, it does), or leads the pair's hierarchy, or (without one)
-        is the nearer of the two to its point (the one-guard rule keeps a first car first while
-        it is the nearer; its memory is its own, so the ego counts every nearer one)."""
+        has the light's right of way over it while the ego can still give way
+        (``signal_priority``, :func:`_ego_gives_way`: then it does not guard the ego; where the
+        ego has it and the other can still give way, the other guards), or else leads the pair's
+        hierarchy, or (without one) is the nearer of the two to its point (the one-guard rule
+        keeps a first car first while it is the nearer; its memory is its own, so the ego counts
+        every nearer one)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False
         light = signal_priority(e, self.policy_name)
@@ -1119,10 +1124,12 @@ class SafetyFilter:
         """A partner that keeps out of the ego's way by its own filter: one that runs this
         policy and, by a rule both apply to the same reported states, comes second.
 
-        The rule: a hierarchy if the pair has one (a leader and a follower; two ``auto``
-        vehicles, by the ``auto`` rule), else the one clearly nearer its conflict point, while
-        the other can still stop before its zone; once first, the ego stays first while it is
-        the nearer of the two (module docstring)."""
+        The rule: at a light, while the ego on a permissive green can still give way to the
+        other on a green with priority, the ego guards (never this); else a hierarchy if the
+        pair has one (a leader and a follower; two ``auto`` vehicles, by the ``auto`` rule),
+        else the one clearly nearer its conflict point, while the other can still stop before
+        its zone; once first, the ego stays first while it is the nearer of the two (module
+        docstring)."""
         if not (e.other_is_game and e.other_policy == self.policy_name and e.ego_seen):
             return False  # no such filter, or it cannot see the ego
         if signal_priority(e, self.policy_name) is False and _ego_gives_way(view, e):

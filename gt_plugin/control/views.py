@@ -178,7 +178,9 @@ class EgoView(NamedTuple):
         within reach).
     exit_room_m
         The free length beyond that junction's exit before the vehicle ahead [m] (inf: no vehicle
-        ahead within sight).
+        ahead within sight), a slow one, or one on the ego's link that may be held at its
+        internal junction where the ego would queue behind it beside a merging way (there: the
+        room it would leave).
     diverging_gap_m
         The gap from its front to the rear of a vehicle that left its approach lane ahead of it on
         another link and is still in its way (the two links have not separated yet) [m]; inf if

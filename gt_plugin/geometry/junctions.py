@@ -224,8 +224,9 @@ class LinkTable:
                 if lane == link.from_lane:
                     continue
                 for to_lane, via in src.lane_links(lane):
-                    if to_lane != link.to_lane or not via:
-                        continue
+                    if to_lane != link.to_lane or not via or via == link.chain[0]:
+                        continue  # (the last: the way's own connection, its path built from
+                        # a sibling lane for a lane change still to make)
                     chain = [via]
                     while len(chain) < 8:  # a chain is one or two internal lanes in SUMO
                         nxt = next((v for t, v in src.lane_links(chain[-1]) if t == to_lane), "")

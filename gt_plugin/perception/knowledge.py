@@ -36,7 +36,8 @@ class Knows:
     exit_room
         The next junction ahead and the room beyond its exit (the vehicle ahead past it).
     approach_lane
-        A vehicle that left the ego's approach lane on another link and is still in its way.
+        A vehicle that left the ego's approach lane on another link and is still in its way, and
+        one beside it that must change onto the ego's lane while the ego must change onto its.
     desired_speed
         The world's desired speed for the ego (its lane's limit times its speed factor).
     poses

@@ -34,7 +34,8 @@ BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may blo
 # [m/s^2] a vehicle ahead on the ego's link that can stop at its internal junction braking at
 # most this (SUMO's default decel for cars) may be held there
 HOLD_DECEL_MPS2 = 4.5
-HOLD_SLACK_M = 0.5  # [m] a front this close past its internal junction stands there
+HOLD_SLACK_M = 0.5  # [m] a front this close past its internal junction stands there (rounding)
+TIE_M = 1e-6  # [m] two fronts this close are side by side (the two computations round apart)
 _UNSEEN = object()  # a pair of links not in the conflict cache yet
 
 
@@ -114,7 +115,9 @@ class Look(NamedTuple):
         Conflicts between two of those vehicles.
     junction_ahead_m, exit_room_m
         Its centre to the start of the next junction it has not entered, and the free length
-        beyond that junction's exit before a slow vehicle ahead (inf: none).
+        beyond that junction's exit before a slow vehicle ahead, or before where a vehicle ahead
+        on its own link would stand held at the link's internal junction, if the ego would queue
+        behind it beside a merging way (inf: none; negative: the vehicle ahead is inside).
     diverging_gap_m, diverging_speed_mps
         Its front to the rear of a vehicle that left its approach lane on another link and is
         still in its way (inf: none), and that vehicle's speed (NaN: none).
@@ -293,7 +296,7 @@ class LinkScene:
                         v = ahead_of_it.speed_mps
                         if held > -HOLD_SLACK_M and v * v <= 2 * HOLD_DECEL_MPS2 * (
                                 held + HOLD_SLACK_M):
-                            front = lead[1] + held - to_start  # its front there, past the start
+                            front = lead[1] + held - to_start  # the ego's front, queued there
                             if self._beside_a_merge(mlink, front - length, front):
                                 room = lead[1] + held - to_exit
                 target = mlink.approach_lane
@@ -378,24 +381,35 @@ class LinkScene:
 
     def _swap_room_m(self, ego_id: str, lane: str, link: Link, front_to_start_m: float
                      ) -> float:
-        """The ego on ``lane`` must still change to ``link``'s approach lane: its front to the
-        rear of the nearest car on that lane, not ahead of it, that must change to ``lane``
-        (they block each other's change: random 100%, seed 1, two such cars drove side by side
-        to their lanes' end and stood there to the end, 15 stalled behind them); inf where
-        none, or where the ego is the one ahead (a tie goes to the smaller id)."""
-        best = math.inf
+        """The ego on ``lane`` must still change to ``link``'s approach lane, the lane beside
+        it: its front to the rear of the nearest game car on that lane, not ahead of it, that
+        must change to ``lane`` (they block each other's change: random 100%, seed 1, two such
+        cars drove side by side to their lanes' end and stood there to the end, 15 stalled
+        behind them); inf where none, or where the ego is the one ahead. Fronts within
+        ``TIE_M`` of each other are a tie: the larger id is the one behind. An ego hidden from
+        the others (another car nearer the junction on its link's lane takes its place in the
+        index) cannot be seen as the one ahead, so it is the one behind."""
         target = link.approach_lane
-        for occ in self._index.at(link.junction):
+        if not _beside(lane, target):
+            return math.inf
+        best = math.inf
+        index = self._index
+        hidden = None
+        for occ in index.at(link.junction):
             olink = occ.passage.link
             if occ.to_start_m <= 0 or olink.approach_lane != lane or olink.from_lane != target:
                 continue
             other = self.sighting(occ.vehicle_id)
-            if other.lane_id != target:
-                continue
+            if other.lane_id != target or not other.is_game:
+                continue  # one of SUMO's drivers: its own lane-change model makes the room
             o_front = occ.to_start_m - other.length_m / 2  # its front to the stop line
-            if o_front > front_to_start_m or (o_front == front_to_start_m
-                                              and ego_id < occ.vehicle_id):
-                continue  # the ego is ahead: the other lets it in
+            ahead = o_front < front_to_start_m - TIE_M or (
+                abs(o_front - front_to_start_m) <= TIE_M and occ.vehicle_id < ego_id)
+            if not ahead:
+                if hidden is None:
+                    hidden = not index.seen(link.junction, link.from_lane, ego_id)
+                if not hidden:
+                    continue  # the ego is ahead: the other lets it in
             best = min(best, front_to_start_m - (o_front + other.length_m))
         return best
 
@@ -534,3 +548,10 @@ def _ahead_to_wait_m(occupants: tuple[Occupant, ...], vehicle_id: str, link: Lin
         if occ.vehicle_id == vehicle_id and occ.passage.link is link:
             return link.wait_m - (length_m / 2 - occ.to_start_m)
     return math.nan
+
+
+def _beside(lane: str, other: str) -> bool:
+    """Whether two lanes of one edge lie side by side (their indices differ by one)."""
+    a, _, i = lane.rpartition("_")
+    b, _, j = other.rpartition("_")
+    return a == b and i.isdigit() and j.isdigit() and abs(int(i) - int(j)) == 1

@@ -12,7 +12,7 @@ no other module builds an :class:`~gt_plugin.control.EgoView` or an
 - ``occupancy``: nobody is inside a junction;
 - ``lane_shapes``: no bands (the straight-line geometry stands in);
 - ``exit_room``: no junction ahead, no exit to keep clear;
-- ``approach_lane``: no diverging vehicle to follow.
+- ``approach_lane``: no diverging vehicle to follow, no lane-change partner to let in.
 
 The view's uncertainty: the ego's own bounds, and the largest bounds and age over the states it
 holds of the vehicles it meets.

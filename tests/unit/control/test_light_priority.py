@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from gt_plugin.control import EgoView, Encounter
 from gt_plugin.control.policy import PARTNER, Candidate, Draft
 from gt_plugin.control.safe import (COMFORT_DECEL_MPS2, HEADWAY_S, WORLD_YIELDS, GiveWay,
+                                    _ego_gives_way,
                                     SafetyFilter, WorldYields, signal_priority, yields_to_me)
 from gt_plugin.game import GameParams
 
@@ -99,46 +100,74 @@ def test_the_permissive_turner_gives_way_to_the_green_inside_the_junction_too():
         assert d.accel_mps2 == 2.0 and d.note == "", kept
 
 
-@settings(max_examples=300, deadline=None)
+_band = st.one_of(st.none(), st.tuples(st.floats(0.0, 12.0), st.floats(0.0, 12.0)))
+
+
+@settings(max_examples=400, deadline=None)
 @given(d_g=st.floats(0.5, 60.0), d_p=st.floats(0.5, 60.0), v_g=st.floats(0.0, 15.0),
        v_p=st.floats(0.0, 15.0), inside=st.booleans(),
        role=st.sampled_from(["-", "leader", "follower", "auto"]),
-       band=st.one_of(st.none(), st.tuples(st.floats(0.0, 12.0), st.floats(0.0, 12.0))))
+       band_p=_band, band_g=_band, angle=st.floats(0.2, 2.9),
+       l_g=st.floats(3.0, 6.0), w_g=st.floats(1.5, 2.2), l_p=st.floats(3.0, 6.0),
+       w_p=st.floats(1.5, 2.2))
 def test_one_of_the_pair_always_guards(d_g: float, d_p: float, v_g: float, v_p: float,
                                        inside: bool, role: str,
-                                       band: tuple[float, float] | None) -> None:
-    """Whatever their states, roles and the turner's band: one of the two guards the other.
-    While the turner can still give way (stop comfortably where its give-way stops it, not in
-    the green car's zone yet) the light settles it: the turner guards, the green car does not;
-    where the green car does not guard the turner, the turner can so give way."""
+                                       band_p: tuple[float, float] | None,
+                                       band_g: tuple[float, float] | None, angle: float,
+                                       l_g: float, w_g: float, l_p: float, w_p: float) -> None:
+    """Whatever their states, roles, footprints, angle and bands (each car's view of the pair
+    mirrors the other's): the turner's own test of whether it can still give way is the green
+    car's test of it; while it can, the light settles it (the turner guards, the green car does
+    not); once it cannot, each filter decides as it would for a pair without a light; one of
+    the two always guards the other, and one that is not guarded knows it is counted on."""
     other_role = {"leader": "follower", "follower": "leader"}.get(role, role)
-    green_sees = _enc(d_g, d_p, v_p, "G", "g", other_inside=inside, other_role=other_role,
-                      other_band_m=band)
-    turner_sees = _enc(d_p, d_g, v_g, "g", "G", ego_inside=inside, other_role=role,
-                       ego_band_m=band)
-    green_sees = green_sees._replace(other_id="p")
-    turner_sees = turner_sees._replace(other_id="g")
-    green = _view(v_g, green_sees)._replace(vehicle_id="g")
-    turner = _view(v_p, turner_sees)._replace(vehicle_id="p")
-    f_green = SafetyFilter(P, role, SAFE)
-    f_turner = SafetyFilter(P, other_role, SAFE)
+
+    def pair(sig_g: str, sig_p: str) -> tuple[EgoView, Encounter, EgoView, Encounter]:
+        green_sees = Encounter("p", d_g, d_p, v_p, angle, l_p, w_p, other_is_game=True,
+                               other_policy=SAFE, ego_signal=sig_g, other_signal=sig_p,
+                               other_inside=inside, other_role=other_role, ego_band_m=band_g,
+                               other_band_m=band_p)
+        turner_sees = Encounter("g", d_p, d_g, v_g, angle, l_g, w_g, other_is_game=True,
+                                other_policy=SAFE, ego_signal=sig_p, other_signal=sig_g,
+                                ego_inside=inside, other_role=role, ego_band_m=band_p,
+                                other_band_m=band_g)
+        green = EgoView("g", v_g, l_g, w_g, K, 10.0, 8.0, (green_sees,), time_s=0.0)
+        turner = EgoView("p", v_p, l_p, w_p, K, 10.0, 8.0, (turner_sees,), time_s=0.0)
+        return green, green_sees, turner, turner_sees
+
+    green, green_sees, turner, turner_sees = pair("G", "g")
     a, b = 10.0, 8.0
     assert not yields_to_me(turner, turner_sees, SAFE)  # the green car never gives way
     turner_can = yields_to_me(green, green_sees, SAFE)
-    green_guards = not turner_can and not f_green._defers_to_me(green, green_sees, a, b)
-    turner_guards = not f_turner._defers_to_me(turner, turner_sees, a, b)
+    assert _ego_gives_way(turner, turner_sees) == turner_can  # the same test on both sides
+    green_defers = SafetyFilter(P, role, SAFE)._defers_to_me(green, green_sees, a, b)
+    turner_defers = SafetyFilter(P, other_role, SAFE)._defers_to_me(turner, turner_sees, a, b)
+    green_guards = not turner_can and not green_defers
+    turner_guards = not turner_defers
     assert green_guards or turner_guards
     if turner_can:
         assert turner_guards and not green_guards
-        reach = max(L / 2 + W / 2, (band[0] + L / 2) if band else 0.0)  # no smaller than this
-        assert d_p - (L + W) / 2 - L / 2 - 0.5 > v_p * v_p / (2 * COMFORT_DECEL_MPS2)
-        assert d_p >= reach - 1e-9
+    else:  # as between two cars the light does not settle (both on `G`)
+        g2, g2_sees, t2, t2_sees = pair("G", "G")
+        assert green_defers == SafetyFilter(P, role, SAFE)._defers_to_me(g2, g2_sees, a, b)
+        assert turner_defers == SafetyFilter(P, other_role, SAFE)._defers_to_me(
+            t2, t2_sees, a, b)
     # where one does not guard the other, the other knows it is counted on (its fallback
     # keeps out of the first one's way; counting on it is the wider of the two tests)
     if not green_guards:
-        assert f_turner._counts_on_me(turner, turner_sees)
+        assert SafetyFilter(P, other_role, SAFE)._counts_on_me(turner, turner_sees)
     if not turner_guards:
-        assert f_green._counts_on_me(green, green_sees)
+        assert SafetyFilter(P, role, SAFE)._counts_on_me(green, green_sees)
+
+
+def test_a_turner_within_the_green_cars_band_no_longer_gives_way():
+    """At rest 10 m from the point, the turner's give-way room by the footprints alone is
+    positive; with the lanes' band 12 m long before the point it is already in the green car's
+    zone (as the filter measures it): it cannot give way, so the green car does not count on it."""
+    e = _enc(20.0, 10.0, 0.0, "G", "g")
+    assert yields_to_me(_view(10.0, e), e, SAFE)
+    banded = e._replace(other_band_m=(12.0, 3.0))
+    assert not yields_to_me(_view(10.0, banded), banded, SAFE)
 
 
 def test_a_turner_already_in_the_green_cars_way_is_guarded_by_it_and_stays():
@@ -147,8 +176,9 @@ def test_a_turner_already_in_the_green_cars_way_is_guarded_by_it_and_stays():
     its point with a car on ``G`` (its band 5.75 m before the point: the turner is in its way)
     coming at 5.3 m/s from 38.9 m. It cannot give way any more, so the green car guards it
     (it can still stop comfortably) and the turner, clearly first, does not guard the green car:
-    at rest it keeps its braking. Before, the green car counted on it giving way, the turner
-    guarded the green car, found nothing safe and left soonest into another stream's way."""
+    at rest it keeps its braking. Before, the green car guarded it too (its footprint room was
+    gone already), but the turner, by the light, guarded the green car in every case, found
+    nothing safe and left soonest into the path of another car of that stream."""
     from gt_plugin.paramsets import load_params
 
     base = load_params("full-scale").base

@@ -144,3 +144,4 @@ def test_the_links_merging_into_a_links_exit_come_from_the_other_approach_lanes_
     turn = got[0]
     assert [(m.from_lane, m.to_lane) for m in table.merging(turn)] == [("S_in", "N_out")]
     assert table.merging(turn)[0] is sn  # interned: the link the paths use
+

@@ -78,7 +78,7 @@ EGO_S_M = 30.0  # the ego's centre along its path
 
 def _look(front_past_start_m: float, speed_mps: float, lane: str, split: bool = True,
           merge: str = "beside"):
-    """The ego on W_in, 14.5 m before the junction (its front); the leader with its front
+    """The ego on W_in, 19.5 m before the junction (its front); the leader with its front
     ``front_past_start_m`` into the chain, driving at ``speed_mps``, on ``lane``."""
     src = Split(split, merge)
     table = LinkTable(src)

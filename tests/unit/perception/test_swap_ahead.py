@@ -59,7 +59,7 @@ def _swapped(src: TwoLanes, table: LinkTable, on: str, via: str, to: str) -> tup
 
 
 def _scene(ego_front_to_line_m: float, other_front_to_line_m: float, other_needs: bool = True,
-           other_lane: str = "A_1"):
+           other_lane: str = "A_1", other_is_game: bool = True):
     """The ego on A_0 wants to turn left (A_1's chain); the other, on ``other_lane``, wants to
     turn right (A_0's chain) if ``other_needs``, else left (its own lane's)."""
     src = TwoLanes()
@@ -76,10 +76,12 @@ def _scene(ego_front_to_line_m: float, other_front_to_line_m: float, other_needs
     index = JunctionIndex()
     for vid, to_start in (("ego", ego_front_to_line_m + L / 2), ("o", o_centre_to_line)):
         index.add(vid, passages[vid][0], to_start)
-    seen = {"o": Sighting("o", True, o_start - o_centre_to_line, 8.0, L, W, other_lane, True,
-                          False)}
+    seen = {"o": Sighting("o", True, o_start - o_centre_to_line, 8.0, L, W, other_lane,
+                          other_is_game, not other_is_game),
+            "ego": Sighting("ego", True, ego.s_m, 8.0, L, W, "A_0", True, False)}
     scene = LinkScene(replace(SUMO_KNOWS, poses=False), table, index, passages, seen.get,
                       MovingReads())
+    scene.other = EgoKnowledge("o", seen["o"].s_m, 8.0, L, W, lane_id=other_lane)
     return scene, ego
 
 
@@ -111,9 +113,51 @@ def test_the_one_ahead_sees_none():
     assert scene.look(ego).swap_room_m == math.inf
 
 
-@pytest.mark.parametrize("kw", [{"other_needs": False}, {"other_lane": "A_0"}])
-def test_none_without_a_car_on_the_target_lane_that_must_change_onto_the_egos(kw):
+@pytest.mark.parametrize("ahead_m", [0.0, 1e-9, 3.0, -3.0])
+def test_of_the_two_exactly_one_drops_back(ahead_m: float):
+    """Each asks the same question of the same two cars: exactly one finds the other ahead,
+    fronts within a micrometre (the two compute them by different roundings) being a tie that
+    the larger id ("o") loses."""
+    scene, ego = _scene(20.0, 20.0 - ahead_m)
+    mine, theirs = scene.look(ego).swap_room_m, scene.look(scene.other).swap_room_m
+    assert (mine < math.inf) != (theirs < math.inf)
+    assert (theirs < math.inf) == (ahead_m < 1.0)  # the ego ahead, or a tie it wins
+
+
+def test_an_ego_hidden_from_the_others_is_the_one_behind():
+    """A third car nearer the junction on the ego's lane, on the same way, takes the ego's place
+    in the index: the other cannot see the ego as the one ahead, so the ego drops back."""
+    scene, ego = _scene(20.0, 25.0)
+    assert scene.look(ego).swap_room_m == math.inf  # the ego ahead
+    front = scene._passages["ego"][0]
+    scene._index.add("x", front, 20.0 + L / 2 - 4.0)  # 4 m nearer, on the ego's link
+    assert scene.look(ego).swap_room_m == pytest.approx(20.0 - (25.0 + L))
+
+
+@pytest.mark.parametrize("kw", [{"other_needs": False}, {"other_lane": "A_0"},
+                                {"other_is_game": False}])
+def test_none_without_a_game_car_on_the_target_lane_that_must_change_onto_the_egos(kw):
     """The other keeps its own lane's way (no change to make), or it is on the ego's own lane
-    (then it is the ego's leader or follower, car-following's business)."""
+    (then it is the ego's leader or follower, car-following's business), or it is one of SUMO's
+    drivers (its own lane-change model slows it to make the room)."""
     scene, ego = _scene(20.0, 15.0, **kw)
     assert scene.look(ego).swap_room_m == math.inf
+
+
+def test_only_lanes_side_by_side_block_each_other():
+    from gt_plugin.perception.scene import _beside
+
+    assert _beside("A_0", "A_1") and _beside("A_2", "A_1")
+    assert not _beside("A_0", "A_2") and not _beside("A_0", "B_1") and not _beside("A_0", "A_0")
+
+
+def test_a_path_built_from_a_sibling_lane_does_not_merge_with_its_own_connection():
+    """The way of a car with a lane change still to make runs from its lane through the chain
+    of the lane it must change to: that lane's own link through the same chain is the car's
+    way, not one merging into it (``LinkTable.merging``)."""
+    src = TwoLanes()
+    table = LinkTable(src)
+    borrowed = table.link("A_0", (":j_1_0",), "L_0")
+    assert borrowed.approach_lane == "A_1"
+    assert table.merging(borrowed) == ()
+    assert table.merging(table.link("A_1", (":j_1_0",), "L_0")) == ()  # nothing else into L_0
