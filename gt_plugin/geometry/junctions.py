@@ -23,7 +23,8 @@ from typing import Iterable, Iterator, Mapping, NamedTuple, Protocol, Sequence
 # beside the encounter's bands, in the control layer (which geometry may import), so the filter
 # and the measure read one value
 from gt_plugin.control.views import BAND_M
-from gt_plugin.geometry.paths import Conflict, LaneSource, Path, find_conflict, lane_path
+from gt_plugin.geometry.paths import (Conflict, LaneSource, Path, find_conflict, lane_path,
+                                     via_chain)
 
 __all__ = ["LinkSource", "Link", "Passage", "junction_of", "LinkTable", "Occupant",
            "JunctionIndex", "passages_ahead", "APART_M", "BAND_M"]
@@ -227,13 +228,7 @@ class LinkTable:
                     if to_lane != link.to_lane or not via or via == link.chain[0]:
                         continue  # (the last: the way's own connection, its path built from
                         # a sibling lane for a lane change still to make)
-                    chain = [via]
-                    while len(chain) < 8:  # a chain is one or two internal lanes in SUMO
-                        nxt = next((v for t, v in src.lane_links(chain[-1]) if t == to_lane), "")
-                        if not nxt:
-                            break
-                        chain.append(nxt)
-                    found.append(self.link(lane, tuple(chain), to_lane))
+                    found.append(self.link(lane, via_chain(src, via, to_lane), to_lane))
             got = self._merging[link.key] = tuple(found)
         return got
 

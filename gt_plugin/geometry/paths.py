@@ -18,7 +18,7 @@ import numpy as np
 from gt_plugin.geometry.kernels import across_span, span_distance
 
 __all__ = ["LaneSource", "Path", "Conflict", "ConflictCache", "build_path", "lane_path",
-           "find_conflict", "PathError", "centre_s"]
+           "via_chain", "find_conflict", "PathError", "centre_s"]
 
 Point = tuple[float, float]
 
@@ -194,17 +194,20 @@ def build_path(src: LaneSource, start_lane: str, route_edges: Sequence[str]) -> 
         if found is None:
             raise PathError(f"no connection from lane {lane!r} to edge {nxt!r}")
         to_lane, via = found
-        while via:  # internal lanes may chain (e.g. a left turn split in two)
-            lanes.append(via)
-            nxt_via = ""
-            for t, v in src.lane_links(via):
-                if t == to_lane:
-                    nxt_via = v
-                    break
-            via = nxt_via
+        lanes.extend(via_chain(src, via, to_lane))
         lanes.append(to_lane)
         lane = to_lane
     return lane_path(src, lanes)
+
+
+def via_chain(src: LaneSource, via: str, to_lane: str) -> tuple[str, ...]:
+    """The internal lanes from ``via`` (a link's first internal lane; '' for none) to
+    ``to_lane``: internal lanes may chain (a left turn split in two at its internal junction)."""
+    chain: list[str] = []
+    while via:
+        chain.append(via)
+        via = next((v for t, v in src.lane_links(via) if t == to_lane), "")
+    return tuple(chain)
 
 
 def lane_path(src: LaneSource, lanes: Sequence[str]) -> Path:

@@ -282,7 +282,7 @@ class LinkScene:
                 if lead is not None and lead[1] > to_start and ahead_of_it is not None:
                     if ahead_of_it.speed_mps < BLOCKING_SPEED_MPS:
                         room = lead[1] - to_exit
-                    elif mlink.chain and ahead_of_it.lane_id == mlink.chain[0]:
+                    elif ahead_of_it.lane_id == mlink.chain[0]:
                         # ahead on the ego's own link, before the internal junction where the
                         # world may hold it: while it can still stop there, and the ego queued
                         # behind it would stand beside a way merging into its exit lane (whose

@@ -33,3 +33,10 @@ class HandMadeLanes:
         prefix = f":{junction}_"
         return [lane for lane, links in self.links.items() if not lane.startswith(":")
                 and any(via.startswith(prefix) for _, via in links)]
+
+    def link_foes(self, from_lane: str, to_lane: str) -> list[str]:
+        """No right of way read (a test that needs it says so)."""
+        return []
+
+    def internal_foes(self, internal_lane: str) -> list[str]:
+        return []

@@ -58,12 +58,6 @@ class Split(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return False, False  # a minor link
 
-    def link_foes(self, from_lane, to_lane):
-        return ()
-
-    def internal_foes(self, internal_lane):
-        return ()
-
 
 class LeaderReads(MovingReads):
     def __init__(self, leader: tuple[str, float]) -> None:

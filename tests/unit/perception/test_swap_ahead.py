@@ -43,12 +43,6 @@ class TwoLanes(HandMadeLanes):
     def link_info(self, from_lane, to_lane):
         return True, False
 
-    def link_foes(self, from_lane, to_lane):
-        return ()
-
-    def internal_foes(self, internal_lane):
-        return ()
-
 
 def _swapped(src: TwoLanes, table: LinkTable, on: str, via: str, to: str) -> tuple[Passage, ...]:
     """The passages of a car on ``on`` whose way runs through ``via`` (another lane's chain)."""
