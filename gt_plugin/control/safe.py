@@ -71,6 +71,13 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   stop at its link's internal junction (a turn that waits inside, as SUMO's left turners do for
   the oncoming stream), where it stands clear of the ego's way: SUMO holds it there while the
   ego comes (one that stops there across the ego's way, or is past that point, stays a partner);
+- one whose way merges with the ego's behind the ego, while the ego is inside the junction, and
+  that can still stop comfortably behind the ego's rear were the ego to stop where it is
+  (:func:`follows_at_merge`): SUMO's drivers take a vehicle on a merging internal lane nearer
+  the merge point as their leader and follow it, whatever the links' right of way, so it is
+  no partner and the filter does not guard it. Guarded, it held the ego standing inside the
+  junction while it stood behind the ego with the ego as its leader (cologne3_unsig 10%, seed
+  5: 16 s, and the cluster locked up behind them: 61 vehicles stalled at the end);
 - one that has right of way over it (its link major and the ego's minor, or inside the junction
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
@@ -155,7 +162,9 @@ alone from what it observes; the waits they can create, and what resolves each:
   waits for a driver of the world waits at its stop line, where SUMO's drivers see it stand and
   drop their wait for it. The waits between the two kinds are then SUMO's own relation, resolved
   where SUMO resolves it for its own drivers (its priorities, its blockage timeouts); the game
-  adds none toward a driver that keeps the rules (a driver that will give way is no partner).
+  adds none toward a driver that keeps the rules (a driver that will give way is no partner,
+  nor one that follows the ego into a merge: inside a junction the ego does not stand for a
+  driver that stands behind it as its follower).
 - *game vehicle for game vehicle at a light* (``G`` against ``g``): the turner waits for the one
   on ``G``, never the other way while the turner can still stop where its give-way stops it
   (inside the junction too), and its give-way takes any gap before a vehicle on ``G`` that
@@ -313,7 +322,11 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     clear of the ego's way. Inside, it stops only at that internal junction (a turn that waits
     inside, as SUMO's left turners do), and only for a conflict beyond it; one past that point
     drives on, whatever its link."""
-    if not e.other_keeps_rules or not e.ego_major or e.other_major:
+    if not e.other_keeps_rules:
+        return False
+    if follows_at_merge(view, e):
+        return True
+    if not e.ego_major or e.other_major:
         return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     if not e.other_inside:
@@ -321,6 +334,28 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
         return front > stop + 1.0 and not _waits_at_in_the_way(view, e)
     wait = _front_to_wait_m(e)
     return wait >= -WAIT_SLACK_M and wait + WAIT_SLACK_M > stop and not waits_in_the_way(view, e)
+
+
+FOLLOW_SPARE_M = 1.0  # [m] room a follower at a merge keeps beyond its comfortable stop
+
+
+def follows_at_merge(view: EgoView, e: Encounter) -> bool:
+    """A driver of the world whose way merges with the ego's behind the ego, the ego already
+    inside the junction, that can still stop comfortably behind the ego's rear were the ego to
+    stop where it is (both position bounds and ``FOLLOW_SPARE_M`` to spare): it follows the ego.
+
+    SUMO's drivers take a vehicle on a merging internal lane that is nearer the merge point as
+    their leader and follow it (its car-following, not its right of way; measured: one stood
+    behind a game car 12 m before their merge point, ``getLeader`` naming the game car). Guarded
+    as a partner, such a driver held the ego standing inside the junction while it stood behind
+    the ego (cologne3_unsig 10%, seed 5: 16 s, and the cluster locked up behind them)."""
+    if not (e.merges and e.other_keeps_rules and e.ego_inside and e.known):
+        return False
+    unc = view.uncertainty
+    gap = (e.other_distance_m - e.ego_distance_m - (view.length_m + e.other_length_m) / 2
+           - unc.own_position_m - unc.other_position_m)
+    stop = stopping_distance_m(e.other_speed_mps + unc.other_speed_mps, COMFORT_DECEL_MPS2)
+    return gap > stop + FOLLOW_SPARE_M
 
 
 def signal_priority(e: Encounter, policy_name: str) -> bool | None:
