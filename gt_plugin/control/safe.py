@@ -71,13 +71,16 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   stop at its link's internal junction (a turn that waits inside, as SUMO's left turners do for
   the oncoming stream), where it stands clear of the ego's way: SUMO holds it there while the
   ego comes (one that stops there across the ego's way, or is past that point, stays a partner);
-- one whose way merges with the ego's behind the ego, while the ego is inside the junction, and
-  that can still stop comfortably behind the ego's rear were the ego to stop where it is
-  (:func:`follows_at_merge`): SUMO's drivers take a vehicle on a merging internal lane nearer
-  the merge point as their leader and follow it, whatever the links' right of way, so it is
-  no partner and the filter does not guard it. Guarded, it held the ego standing inside the
-  junction while it stood behind the ego with the ego as its leader (cologne3_unsig 10%, seed
-  5: 16 s, and the cluster locked up behind them: 61 vehicles stalled at the end);
+- one whose way merges with the ego's behind the ego and that can still stop comfortably
+  behind the ego's rear were the ego to stop where it is (:func:`follows_at_merge`), while
+  the ego is inside the junction, or before it where the driver's link has no internal
+  junction: SUMO's drivers take a vehicle on a merging internal lane nearer the merge point as
+  their leader and follow it, whatever the links' right of way, and before the junction
+  SUMO's junction model lets the ego in only on SUMO's own merge gap; so it is no partner and
+  the filter does not guard it. Guarded, it held the ego standing inside the junction while it
+  stood behind the ego with the ego as its leader (cologne3_unsig 10%, seed 5: 16 s, and the
+  cluster locked up behind them: 61 vehicles stalled at the end), and kept a car merging into
+  a stream at its line to the end (cologne3 30%, seed 3);
 - one that has right of way over it (its link major and the ego's minor, or inside the junction
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
@@ -340,16 +343,27 @@ FOLLOW_SPARE_M = 1.0  # [m] room a follower at a merge keeps beyond its comforta
 
 
 def follows_at_merge(view: EgoView, e: Encounter) -> bool:
-    """A driver of the world whose way merges with the ego's behind the ego, the ego already
-    inside the junction, that can still stop comfortably behind the ego's rear were the ego to
-    stop where it is (both position bounds and ``FOLLOW_SPARE_M`` to spare): it follows the ego.
+    """A driver of the world whose way merges with the ego's behind the ego, and that can still
+    stop comfortably behind the ego's rear were the ego to stop where it is (both position
+    bounds and ``FOLLOW_SPARE_M`` to spare): it follows the ego. Inside the junction, toward any
+    such driver; before it, only toward one whose link has no internal junction
+    (``other_wait_m`` NaN).
 
-    SUMO's drivers take a vehicle on a merging internal lane that is nearer the merge point as
-    their leader and follow it (its car-following, not its right of way; measured: one stood
-    behind a game car 12 m before their merge point, ``getLeader`` naming the game car). Guarded
-    as a partner, such a driver held the ego standing inside the junction while it stood behind
-    the ego (cologne3_unsig 10%, seed 5: 16 s, and the cluster locked up behind them)."""
-    if not (e.merges and e.other_keeps_rules and e.ego_inside and e.known):
+    Inside, SUMO's drivers take a vehicle on a merging internal lane that is nearer the merge
+    point as their leader and follow it (its car-following, not its right of way; measured: one
+    stood behind a game car 12 m before their merge point, ``getLeader`` naming the game car).
+    Guarded as a partner, such a driver held the ego standing inside the junction while it stood
+    behind the ego (cologne3_unsig 10%, seed 5: 16 s, and the cluster locked up behind them).
+    Before the junction, SUMO's junction model, which the ego drives under (its command an upper
+    bound SUMO may lower), holds the ego at its line for the driver as between two of SUMO's own
+    and lets it in only on SUMO's own merge gap (``MSLink::blockedByFoe``: the driver arriving
+    at least ``jmTimegapMinor`` after the ego has left); the game's stricter wait starved a car
+    merging into a stream (cologne3 30%, seed 3: from t = 28 s to the end). Not toward a driver
+    SUMO may hold at its link's internal junction once the ego is in: there it could stand
+    beside the ego's way while the ego, inside, no longer finds it far enough behind
+    (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids)."""
+    if not (e.merges and e.other_keeps_rules and e.known
+            and (e.ego_inside or math.isnan(e.other_wait_m))):
         return False
     unc = view.uncertainty
     gap = (e.other_distance_m - e.ego_distance_m - (view.length_m + e.other_length_m) / 2

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from gt_plugin.control import EgoView, Encounter
 from gt_plugin.control.kinematics import stopping_distance_m
 from gt_plugin.control.policy import PARTNER, Candidate, Draft
-from gt_plugin.control.safe import (FOLLOW_SPARE_M, SafetyFilter, follows_at_merge,
-                                    world_yields)
+from gt_plugin.control.safe import (FOLLOW_SPARE_M, GiveWay, SafetyFilter,
+                                    follows_at_merge, world_yields)
 from gt_plugin.control.safety import COMFORT_DECEL_MPS2, SafetyOptions
 from gt_plugin.control.views import Uncertainty
 from gt_plugin.game import GameParams
@@ -53,6 +53,13 @@ TRACED = [(6.25, 16.4, 37.1, 10.71), (4.22, 14.0, 32.4, 8.46), (2.2, 12.5, 28.9,
           (0.51, 12.0, 25.8, 5.63), (0.0, 11.9, 23.4, 4.3)]
 
 
+def _gave_way(view: EgoView) -> Draft:
+    d = Draft()
+    d.accel_mps2 = ACCEL
+    GiveWay().apply(view, d)
+    return d
+
+
 def test_the_traced_states_the_ego_goes_on_ahead_of_the_driver_that_follows_it():
     """cologne3_unsig 10%, seed 5: inside the cluster a game car braked to a stop 11.8 m before
     an 11-degree merge for a driver coming behind it, which then stood behind it with the game
@@ -70,10 +77,42 @@ def test_the_traced_states_the_ego_goes_on_ahead_of_the_driver_that_follows_it()
         assert held.note == "filter" and held.accel_mps2 < 0.0
 
 
-def test_not_before_the_junction_not_ahead_of_the_ego_and_not_for_game_cars():
+def test_before_the_junction_only_where_the_drivers_link_has_no_internal_junction():
+    """Before the junction SUMO's junction model holds the ego at its line for the driver and
+    lets it in on SUMO's own merge gap; a driver SUMO may hold at its link's internal junction
+    could stand there beside the ego's way once the ego is in (cologne1_unsig 30%, seed 1)."""
+    e = _enc(11.8, 40.0, 0.0, ego_inside=False, other_inside=False)
+    assert follows_at_merge(_view(0.0, e), e)
+    assert not follows_at_merge(_view(0.0, e), e._replace(other_wait_m=9.0))
+    # inside, its internal junction does not matter: it takes the ego for its leader
+    inside = e._replace(ego_inside=True, other_wait_m=9.0)
+    assert follows_at_merge(_view(0.0, inside), inside)
+
+
+def test_the_merging_car_at_its_line_goes_when_the_stream_leaves_it_room():
+    """cologne3 30%, seed 3: a game car stood at the end of `8197886#0_0`, 23.1 m before the
+    point where it merges into `200818108#0`'s stream, giving way and held by its filter from
+    t = 28 s to the end (41 stalled behind it, SUMO's own run none). A driver far enough behind
+    to stop behind it no longer holds it (SUMO's junction model still does, at its line, until
+    SUMO's own merge gap); one close behind still does."""
+    # 8 m/s, 42 m from the point: before the rule the car gave way to it (its gap test asks
+    # for the whole merge cleared before the driver comes); now SUMO's model decides at the line
+    far = _enc(23.1, 42.0, 8.0, ego_inside=False, other_inside=False, ego_major=False,
+               other_major=True, ego_entry_m=4.3)
+    assert follows_at_merge(_view(0.0, far), far)
+    assert _gave_way(_view(0.0, far)).accel_mps2 == ACCEL  # no give-way of the game's own
+    near = far._replace(other_distance_m=35.0)  # 7.4 m behind the ego's rear: it cannot stop
+    assert not follows_at_merge(_view(0.0, near), near)
+    held = _gave_way(_view(0.0, near))
+    assert held.note == "give way" and held.accel_mps2 <= 0.0
+    # the same far driver on a link with an internal junction: the ego still gives way
+    waits = far._replace(other_wait_m=9.0)
+    assert _gave_way(_view(0.0, waits)).note == "give way"
+
+
+def test_not_ahead_of_the_ego_and_not_for_game_cars():
     e = _enc(11.8, 40.0, 0.0)
     assert follows_at_merge(_view(0.0, e), e)
-    assert not follows_at_merge(_view(0.0, e), e._replace(ego_inside=False))
     assert not follows_at_merge(_view(0.0, e), e._replace(merges=False))
     assert not follows_at_merge(_view(0.0, e), e._replace(other_keeps_rules=False))
     assert not follows_at_merge(_view(0.0, e), e._replace(known=False))
