@@ -85,7 +85,8 @@ rules, not by the game; a ``safe`` vehicle uses what that lets it predict:
   while the ego is not) will not stop for it: while that one would reach the conflict before the
   ego could have cleared it (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
   (``note = "give way"``). Not for one inside on a minor link that SUMO holds at its internal
-  junction clear of the ego's way (above: it yields), nor for one that, moving, at its speed
+  junction clear of the ego's way (above: it yields), nor for one that follows the ego into a
+  merge (above), nor for one that, moving, at its speed
   leaves the ego's way, plus ``HEADWAY_S``, before the ego could enter the other's, while the ego
   can still stop comfortably after one more step should it stop there (it passes first, as
   SUMO's drivers let it; never at a merge). A
@@ -166,8 +167,8 @@ alone from what it observes; the waits they can create, and what resolves each:
   drop their wait for it. The waits between the two kinds are then SUMO's own relation, resolved
   where SUMO resolves it for its own drivers (its priorities, its blockage timeouts); the game
   adds none toward a driver that keeps the rules (a driver that will give way is no partner,
-  nor one that follows the ego into a merge: inside a junction the ego does not stand for a
-  driver that stands behind it as its follower).
+  nor one that follows the ego into a merge: the ego does not stand, inside the junction or at
+  its line, for a driver that would stay behind it as its follower).
 - *game vehicle for game vehicle at a light* (``G`` against ``g``): the turner waits for the one
   on ``G``, never the other way while the turner can still stop where its give-way stops it
   (inside the junction too), and its give-way takes any gap before a vehicle on ``G`` that
@@ -318,7 +319,8 @@ class SafeOptions(PolicyOptions):
 
 def world_yields(view: EgoView, e: Encounter) -> bool:
     """A driver of the world that must give way to the ego (its link minor, the ego's major) and
-    can still stop comfortably where the world holds it: it will.
+    can still stop comfortably where the world holds it: it will. So does one that follows the
+    ego into a merge, whatever its link (:func:`follows_at_merge`): it stays behind the ego.
 
     Not yet in the junction, it stops before the conflict, unless its link has an internal
     junction: then the world lets it in and holds it there (``other_wait_m``), which must be
@@ -345,8 +347,9 @@ FOLLOW_SPARE_M = 1.0  # [m] room a follower at a merge keeps beyond its comforta
 def follows_at_merge(view: EgoView, e: Encounter) -> bool:
     """A driver of the world whose way merges with the ego's behind the ego, and that can still
     stop comfortably behind the ego's rear were the ego to stop where it is (both position
-    bounds and ``FOLLOW_SPARE_M`` to spare): it follows the ego. Inside the junction, toward any
-    such driver; before it, only toward one whose link has no internal junction
+    bounds, its motion over its report's age and ``FOLLOW_SPARE_M`` to spare, about what a
+    driver at 10 m/s covers in SUMO's step before it brakes): it follows the ego. Inside the junction,
+    toward any such driver; before it, only toward one whose link has no internal junction
     (``other_wait_m`` NaN).
 
     Inside, SUMO's drivers take a vehicle on a merging internal lane that is nearer the merge
@@ -358,18 +361,23 @@ def follows_at_merge(view: EgoView, e: Encounter) -> bool:
     bound SUMO may lower), holds the ego at its line for the driver as between two of SUMO's own
     and lets it in only on SUMO's own merge gap (``MSLink::blockedByFoe``: the driver arriving
     at least ``jmTimegapMinor`` after the ego has left); the game's stricter wait starved a car
-    merging into a stream (cologne3 30%, seed 3: from t = 28 s to the end). Not toward a driver
-    SUMO may hold at its link's internal junction once the ego is in: there it could stand
-    beside the ego's way while the ego, inside, no longer finds it far enough behind
-    (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids)."""
+    merging into a stream (cologne3 30%, seed 3: from t = 28 s to the end). Before the junction
+    not toward a driver SUMO may hold at its link's internal junction once the ego is in: there
+    it could stand beside the ego's way while the ego, inside, no longer finds it far enough behind
+    (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids). Nor,
+    inside or before, toward one that SUMO would hold at its link's internal junction within the
+    ego's way, or that stands across it (:func:`waits_in_the_way`): it would stand there, not
+    behind the ego (found in review; none of the traced cases)."""
     if not (e.merges and e.other_keeps_rules and e.known
             and (e.ego_inside or math.isnan(e.other_wait_m))):
         return False
+    if _waits_at_in_the_way(view, e) or waits_in_the_way(view, e):
+        return False
     unc = view.uncertainty
+    v = e.other_speed_mps + unc.other_speed_mps
     gap = (e.other_distance_m - e.ego_distance_m - (view.length_m + e.other_length_m) / 2
-           - unc.own_position_m - unc.other_position_m)
-    stop = stopping_distance_m(e.other_speed_mps + unc.other_speed_mps, COMFORT_DECEL_MPS2)
-    return gap > stop + FOLLOW_SPARE_M
+           - unc.own_position_m - unc.other_position_m - v * unc.latency_s)
+    return gap > stopping_distance_m(v, COMFORT_DECEL_MPS2) + FOLLOW_SPARE_M
 
 
 def signal_priority(e: Encounter, policy_name: str) -> bool | None:
@@ -886,8 +894,9 @@ class GiveWay:
     stop for the ego: while it would reach the conflict before the ego could have cleared it
     (plus ``HEADWAY_S``), the ego stops before the conflict if it still can
     (``note = "give way"``). Not for a driver of the world inside on a minor link that will stop
-    at its internal junction clear of the ego's way (:func:`world_yields`), nor for one that
-    leaves the ego's way first (:func:`_clears_first`).
+    at its internal junction clear of the ego's way, nor for one that follows the ego into a
+    merge (:func:`world_yields`), nor for one that leaves the ego's way first
+    (:func:`_clears_first`).
 
     And a game vehicle of this policy with right of way by the road where no light controls
     either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,

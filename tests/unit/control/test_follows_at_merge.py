@@ -1,5 +1,4 @@
-"""A driver of the world whose way merges into the ego's behind it, the ego inside the junction,
-follows the ego (``safe.follows_at_merge``; world units: 4 m x 2 m ego, 5 m x 1.8 m other, the
+"""A driver of the world whose way merges into the ego's behind it follows the ego (``safe.follows_at_merge``; world units: 4 m x 2 m ego, 5 m x 1.8 m other, the
 game's default actions at 10 world metres per controller metre)."""
 
 from __future__ import annotations
@@ -116,10 +115,45 @@ def test_not_ahead_of_the_ego_and_not_for_game_cars():
     assert not follows_at_merge(_view(0.0, e), e._replace(merges=False))
     assert not follows_at_merge(_view(0.0, e), e._replace(other_keeps_rules=False))
     assert not follows_at_merge(_view(0.0, e), e._replace(known=False))
-    assert not follows_at_merge(_view(0.0, e), e._replace(other_distance_m=11.0))  # level
+    assert not follows_at_merge(_view(0.0, e), e._replace(other_distance_m=11.8))  # level
     assert not follows_at_merge(_view(0.0, e), e._replace(other_distance_m=5.0))  # ahead
+    # a game car is never one that keeps SUMO's rules (the view says so): the game settles it
     game = e._replace(other_is_game=True, other_keeps_rules=False, other_policy="safe")
     assert not follows_at_merge(_view(0.0, game), game)
+
+
+def test_not_one_that_sumo_would_hold_in_the_egos_way():
+    """Found in review: inside the junction, a driver whose link's internal junction lies ahead
+    of it within the ego's zone (SUMO would hold it there, beside the ego, not behind it), or
+    that stands across the ego's way, is guarded as before."""
+    e = _enc(11.8, 40.0, 0.0)
+    assert follows_at_merge(_view(0.0, e), e)
+    held_in_way = e._replace(other_wait_m=34.0)  # held there, its centre 8.5 m before the point
+    assert not follows_at_merge(_view(0.0, held_in_way), held_in_way)
+    held_behind = e._replace(other_wait_m=5.0)  # held there, its centre 37.5 m before it
+    assert follows_at_merge(_view(0.0, held_behind), held_behind)
+    across = e._replace(other_across_path=True)
+    assert not follows_at_merge(_view(0.0, across), across)
+
+
+def test_the_bounds_and_the_spare_at_the_limit():
+    """Just above and just below the limit, for each term (the property below draws few cases
+    there)."""
+    v = 10.0
+    stop = stopping_distance_m(v, COMFORT_DECEL_MPS2)
+    for unc, off in ((Uncertainty(), 0.0),
+                     (Uncertainty(own_position_m=0.5, other_position_m=0.5), 1.0),
+                     (Uncertainty(latency_s=0.2), v * 0.2)):
+        behind = (L + LO) / 2 + stop + FOLLOW_SPARE_M + off
+        for eps, want in ((0.01, True), (-0.01, False)):
+            e = _enc(10.0, 10.0 + behind + eps, v)
+            assert follows_at_merge(_view(0.0, e, unc=unc), e) is want, (unc, eps)
+    # the other's speed bound: its stop at the faster speed
+    fast = stopping_distance_m(v + 0.5, COMFORT_DECEL_MPS2)
+    behind = (L + LO) / 2 + fast + FOLLOW_SPARE_M
+    for eps, want in ((0.01, True), (-0.01, False)):
+        e = _enc(10.0, 10.0 + behind + eps, v)
+        assert follows_at_merge(_view(0.0, e, unc=Uncertainty(other_speed_mps=0.5)), e) is want
 
 
 @settings(max_examples=300, deadline=None)
