@@ -117,9 +117,10 @@ a turner standing inside the junction in a green stream's zone (cologne3, 100%, 
 guarded, by the light, a car of that stream that guarded it too (it could no longer give way),
 found nothing safe and left soonest into the path of another. (The same test of giving way
 serves the road's right of way, :func:`waits_at_its_line`: a minor car already within the
-major car's zone is a partner of its game.) Before this rule the pair played the game like any two, and the game
-gave the turner a share of the green the light gives the stream: on ingolstadt1 at 100% the
-through stream entered the junction at 1.3-3.2 m/s instead of SUMO's 7-8.6 (docs/traffic.md).
+major car's zone is a partner of its game.) Before this rule the pair played the game like any
+two, and the game gave the turner a share of the green the light gives the stream: on
+ingolstadt1 at 100% the through stream entered the junction at 1.3-3.2 m/s instead of SUMO's
+7-8.6 (docs/traffic.md).
 
 **The road's right of way among game vehicles.** Where neither link has a light and the network
 gives one right of way (a major link against a minor one, :func:`road_priority`), the car on the
@@ -348,9 +349,9 @@ def follows_at_merge(view: EgoView, e: Encounter) -> bool:
     """A driver of the world whose way merges with the ego's behind the ego, and that can still
     stop comfortably behind the ego's rear were the ego to stop where it is (both position
     bounds, its motion over its report's age and ``FOLLOW_SPARE_M`` to spare, about what a
-    driver at 10 m/s covers in SUMO's step before it brakes): it follows the ego. Inside the junction,
-    toward any such driver; before it, only toward one whose link has no internal junction
-    (``other_wait_m`` NaN).
+    driver at 10 m/s covers in SUMO's step before it brakes): it follows the ego. Inside the
+    junction, toward any such driver; before it, only toward one whose link has no internal
+    junction (``other_wait_m`` NaN).
 
     Inside, SUMO's drivers take a vehicle on a merging internal lane that is nearer the merge
     point as their leader and follow it (its car-following, not its right of way; measured: one
@@ -363,15 +364,15 @@ def follows_at_merge(view: EgoView, e: Encounter) -> bool:
     at least ``jmTimegapMinor`` after the ego has left); the game's stricter wait starved a car
     merging into a stream (cologne3 30%, seed 3: from t = 28 s to the end). Before the junction
     not toward a driver SUMO may hold at its link's internal junction once the ego is in: there
-    it could stand beside the ego's way while the ego, inside, no longer finds it far enough behind
-    (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids). Nor,
-    inside or before, toward one that SUMO would hold at its link's internal junction within the
-    ego's way, or that stands across it (:func:`waits_in_the_way`): it would stand there, not
-    behind the ego (found in review; none of the traced cases)."""
+    it could stand beside the ego's way while the ego, inside, no longer finds it far enough
+    behind (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids).
+    Nor, inside or before, toward one that SUMO would hold at its link's internal junction
+    within the ego's way, or that stands across it: it would stand there, not behind the ego
+    (the same test as :func:`world_yields`'s; found in review, none of the traced cases)."""
     if not (e.merges and e.other_keeps_rules and e.known
             and (e.ego_inside or math.isnan(e.other_wait_m))):
         return False
-    if _waits_at_in_the_way(view, e) or waits_in_the_way(view, e):
+    if waits_in_the_way(view, e) if e.other_inside else _waits_at_in_the_way(view, e):
         return False
     unc = view.uncertainty
     v = e.other_speed_mps + unc.other_speed_mps

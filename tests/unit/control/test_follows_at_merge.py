@@ -1,5 +1,6 @@
-"""A driver of the world whose way merges into the ego's behind it follows the ego (``safe.follows_at_merge``; world units: 4 m x 2 m ego, 5 m x 1.8 m other, the
-game's default actions at 10 world metres per controller metre)."""
+"""A driver of the world whose way merges into the ego's behind it follows the ego
+(``safe.follows_at_merge``; world units: 4 m x 2 m ego, 5 m x 1.8 m other, the game's default
+actions at 10 world metres per controller metre)."""
 
 from __future__ import annotations
 
