@@ -319,9 +319,11 @@ class SafeOptions(PolicyOptions):
 
 
 def world_yields(view: EgoView, e: Encounter) -> bool:
-    """A driver of the world that must give way to the ego (its link minor, the ego's major) and
-    can still stop comfortably where the world holds it: it will. So does one that follows the
-    ego into a merge, whatever its link (:func:`follows_at_merge`): it stays behind the ego.
+    """A driver of the world that must give way to the ego (its link minor, the ego's major; or,
+    the letters leaving the pair open, its link among those the world makes give way to the
+    ego's, ``other_gives_way``) and can still stop comfortably where the world holds it: it
+    will. So does one that follows the ego into a merge, whatever its link
+    (:func:`follows_at_merge`): it stays behind the ego.
 
     Not yet in the junction, it stops before the conflict, unless its link has an internal
     junction: then the world lets it in and holds it there (``other_wait_m``), which must be
@@ -332,7 +334,7 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
         return False
     if follows_at_merge(view, e):
         return True
-    if not e.ego_major or e.other_major:
+    if not (e.ego_major and not e.other_major) and not e.other_gives_way:
         return False
     stop = stopping_distance_m(e.other_speed_mps, COMFORT_DECEL_MPS2)
     if not e.other_inside:

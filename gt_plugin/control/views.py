@@ -83,6 +83,11 @@ class Encounter(NamedTuple):
         holds it for vehicles approaching on the other's link (SUMO's own foes of that internal
         junction), whatever the links' major/minor letters say; False where its link has no such
         place, or the stage does not know.
+    other_gives_way
+        The world's right of way makes the other's link give way to the ego's, and not the other
+        way round, neither link under a light (SUMO's own foes of each link: finer than the
+        major/minor letters, which leave a minor link against a minor one open); False where
+        not, or the stage does not know.
     """
 
     other_id: str
@@ -113,6 +118,7 @@ class Encounter(NamedTuple):
     merges: bool = False
     ego_wait_m: float = math.nan
     ego_waits_for_other: bool = False
+    other_gives_way: bool = False
 
 
 class MutualEncounter(NamedTuple):

@@ -92,6 +92,11 @@ class Link:
         the lane of the same edge that has it (a path built for a lane change still to make
         starts on the lane the vehicle is on, through the chain of the lane it must change to);
         '' where no lane of that edge has it.
+    foes
+        The lanes whose vehicles have right of way over it: SUMO's answer for its approach lane
+        (:meth:`LinkSource.link_foes` of ``approach_lane``: approach lanes of links it yields to
+        at its line, and internal lanes of links whose vehicles it waits for inside); empty
+        where the source does not know, or without an approach lane.
     """
 
     key: int
@@ -105,6 +110,7 @@ class Link:
     wait_m: float = math.nan
     wait_foes: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
     approach_lane: str = ""
+    foes: frozenset[str] = frozenset()
 
 
 class Passage(NamedTuple):
@@ -116,6 +122,11 @@ class Passage(NamedTuple):
     @property
     def s_end_m(self) -> float:
         return self.s_start_m + self.link.length_m
+
+
+def _among(foes: frozenset[str], link: Link) -> bool:
+    """Whether the link's approach lane or one of its internal lanes is among ``foes``."""
+    return link.approach_lane in foes or not foes.isdisjoint(link.chain)
 
 
 def junction_of(internal_lane: str) -> str:
@@ -137,6 +148,7 @@ class LinkTable:
         self._paths: dict[int, Path] = {}
         self._pairs: dict[tuple[int, int], Conflict | None] = {}
         self._merging: dict[int, tuple[Link, ...]] = {}
+        self._gives_way: dict[tuple[int, int], bool] = {}
 
     def link(self, from_lane: str, chain: tuple[str, ...], to_lane: str) -> Link:
         """The link from ``from_lane`` through ``chain`` to ``to_lane``."""
@@ -146,11 +158,14 @@ class LinkTable:
             major, signalised = self._src.link_info(from_lane, to_lane)
             length = sum(self._src.lane_length(c) for c in chain)
             wait = self._src.lane_length(chain[0]) if len(chain) > 1 else math.nan
+            approach = self._approach_lane(from_lane, chain[0])
             ln = Link(len(self._links), junction_of(chain[0]), from_lane, chain, to_lane, length,
                       major, signalised, wait,
                       (frozenset(self._src.link_foes(from_lane, to_lane)),
                        frozenset(self._src.internal_foes(chain[1]))) if len(chain) > 1
-                      else (frozenset(), frozenset()), self._approach_lane(from_lane, chain[0]))
+                      else (frozenset(), frozenset()), approach,
+                      frozenset(self._src.link_foes(approach, to_lane)) if approach
+                      else frozenset())
             self._links[k] = ln
         return ln
 
@@ -213,6 +228,19 @@ class LinkTable:
             if lane != from_lane and any(via == first_internal for _, via in src.lane_links(lane)):
                 return lane
         return ""
+
+    def gives_way(self, a: Link, b: Link) -> bool:
+        """Whether SUMO's right of way makes a vehicle on ``a`` give way to one on ``b`` and not
+        the other way round, neither link signalised: ``b``'s approach lane or one of its internal
+        lanes is among ``a``'s foes, and none of ``a``'s among ``b``'s. Finer than ``major``: a
+        major road's left turn (a minor link, it yields to the oncoming stream) still has right
+        of way over the side roads. Kept per pair (the network does not change)."""
+        key = (a.key, b.key)
+        got = self._gives_way.get(key)
+        if got is None:
+            got = self._gives_way[key] = not (a.signalised or b.signalised) \
+                and _among(a.foes, b) and not _among(b.foes, a)
+        return got
 
     def merging(self, link: Link) -> tuple[Link, ...]:
         """The links from the junction's other approach lanes into ``link``'s exit lane (read

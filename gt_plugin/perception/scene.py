@@ -80,6 +80,9 @@ class Meeting(NamedTuple):
         The internal junction on the ego's link holds it for vehicles approaching on the other's
         link (:attr:`Link.wait_foes` of the ego's: the other's approach lane and one of its
         internal lanes among them).
+    other_gives_way
+        SUMO's right of way makes the other's link give way to the ego's, and not the other way
+        round (:meth:`LinkTable.gives_way`; neither link signalised).
     """
 
     other_id: str
@@ -102,6 +105,7 @@ class Meeting(NamedTuple):
     merges: bool = False
     ego_wait_m: float = math.nan
     ego_waits_for_other: bool = False
+    other_gives_way: bool = False
 
 
 class Look(NamedTuple):
@@ -257,7 +261,7 @@ class LinkScene:
         half = length / 2
         reach = ego.reach_m
         links, get, at = self._links, self._get, self._index.at
-        conflict, known = links.conflict, links.known_conflicts
+        conflict, known, gives_way = links.conflict, links.known_conflicts, links.gives_way
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap, gap_speed = math.inf, math.inf, math.inf, math.nan
         swap = math.inf
@@ -357,7 +361,8 @@ class LinkScene:
                             occ.to_start_m + olink.wait_m, bool(me_seen),
                             mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
                             olink.from_lane in mlink.wait_foes[0]
-                            and not mlink.wait_foes[1].isdisjoint(olink.chain))
+                            and not mlink.wait_foes[1].isdisjoint(olink.chain),
+                            gives_way(olink, mlink))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

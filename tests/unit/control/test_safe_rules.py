@@ -88,6 +88,27 @@ def test_a_world_driver_that_must_give_way_and_can_stop_comfortably_will():
     assert [c.status for c in draft.candidates] == [WORLD_YIELDS, PARTNER]
 
 
+def test_a_world_driver_whose_link_gives_way_to_the_egos_will_whatever_the_letters():
+    """Both links minor (a major road's left turn, which yields to the oncoming stream, against a
+    side road), SUMO's foes making the side road give way to the turn (``other_gives_way``): as
+    for a minor link against a major one (arterial4x4_unsig 30%, seed 0: a game car turning left
+    off the major road stopped at its line for side-road drivers waiting for it, the side roads
+    starved; 61 of SUMO's 72 arrivals)."""
+    v = 10.0
+    edge = (L + W) / 2 + v * v / (2 * COMFORT_DECEL_MPS2) + 1.0
+    view = _view(5.0)
+    turn = dict(ego_major=False, other_major=False, other_gives_way=True)
+    assert world_yields(view, _minor_driver(edge + 0.01, v, **turn))
+    assert not world_yields(view, _minor_driver(edge - 0.01, v, **turn))  # too close to stop
+    assert not world_yields(view, _minor_driver(edge + 5.0, v, ego_major=False))  # open pair
+    assert not world_yields(view, _minor_driver(edge + 5.0, v, **turn, other_keeps_rules=False))
+    # inside, it waits only at its internal junction, clear of the ego's way, as before
+    held = _minor_driver(30.0, 0.0, other_inside=True, other_wait_m=1.0 + L / 2, **turn)
+    assert world_yields(view, held)
+    assert not world_yields(view, held._replace(other_wait_m=-0.11 + L / 2))  # past it
+    assert not world_yields(view, held._replace(other_across_path=True))  # standing across
+
+
 def test_a_world_driver_inside_gives_way_only_at_its_internal_junction_and_clear_of_the_ego():
     view = _view(5.0)
     reach = L / 2 + W / 2  # at a right angle: half its length plus half the ego's width
