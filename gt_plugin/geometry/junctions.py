@@ -41,13 +41,16 @@ class LinkSource(LaneSource, Protocol):
         ...
 
     def link_foes(self, from_lane: str, to_lane: str) -> Iterable[str]:
-        """The approach lanes whose vehicles the link waits for (empty where the source does
-        not know)."""
+        """The lanes before the links that have right of way over the link between two lanes:
+        their approach lanes, and the first internal lane of one that waits inside; lane by
+        lane (empty where the source does not know)."""
         ...
 
     def internal_foes(self, internal_lane: str) -> Iterable[str]:
-        """The internal lanes of the links an internal junction waits for, given its internal
-        lane (the one after it on a chain; empty where the source does not know)."""
+        """The internal lanes of the links the link leaving an internal lane conflicts with, as
+        SUMO's junction logic has them; given the lane after an internal junction, the ones
+        that junction waits for where they also have right of way (empty where the source does
+        not know)."""
         ...
 
     def approach_lanes(self, junction: str) -> Iterable[str]:
@@ -93,10 +96,15 @@ class Link:
         starts on the lane the vehicle is on, through the chain of the lane it must change to);
         '' where no lane of that edge has it.
     foes
-        The lanes whose vehicles have right of way over it: SUMO's answer for its approach lane
-        (:meth:`LinkSource.link_foes` of ``approach_lane``: approach lanes of links it yields to
-        at its line, and internal lanes of links whose vehicles it waits for inside); empty
-        where the source does not know, or without an approach lane.
+        The lanes before the links that have right of way over it: SUMO's answer for its
+        approach lane (:meth:`LinkSource.link_foes` of ``approach_lane``: the approach lane of
+        each such link, and the first internal lane of one that waits inside). Lane by lane, not
+        link by link: a lane is named if any of its links has right of way. Empty where the
+        source does not know, or without an approach lane.
+    crossing
+        The internal lanes SUMO's junction logic takes for foes of its own (:meth:`LinkSource.
+        internal_foes` of each lane of its chain: the links it conflicts with, whoever yields);
+        empty where the source does not know.
     """
 
     key: int
@@ -111,6 +119,7 @@ class Link:
     wait_foes: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
     approach_lane: str = ""
     foes: frozenset[str] = frozenset()
+    crossing: frozenset[str] = frozenset()
 
 
 class Passage(NamedTuple):
@@ -165,7 +174,8 @@ class LinkTable:
                        frozenset(self._src.internal_foes(chain[1]))) if len(chain) > 1
                       else (frozenset(), frozenset()), approach,
                       frozenset(self._src.link_foes(approach, to_lane)) if approach
-                      else frozenset())
+                      else frozenset(),
+                      frozenset(f for c in chain for f in self._src.internal_foes(c)))
             self._links[k] = ln
         return ln
 
@@ -231,14 +241,20 @@ class LinkTable:
 
     def gives_way(self, a: Link, b: Link) -> bool:
         """Whether SUMO's right of way makes a vehicle on ``a`` give way to one on ``b`` and not
-        the other way round, neither link signalised: ``b``'s approach lane or one of its internal
-        lanes is among ``a``'s foes, and none of ``a``'s among ``b``'s. Finer than ``major``: a
-        major road's left turn (a minor link, it yields to the oncoming stream) still has right
-        of way over the side roads. Kept per pair (the network does not change)."""
+        the other way round, neither link signalised: SUMO takes the two links for foes
+        (:attr:`Link.crossing` of either names a lane of the other's chain), ``b``'s approach
+        lane or one of its internal lanes is among ``a``'s foes, and none of ``a``'s among
+        ``b``'s. Finer than ``major``: a major road's left turn (a minor link, it yields to the
+        oncoming stream) still has right of way over the side roads. The foes are named lane by
+        lane, so the links' own conflict is asked too: without it a link that yields to one link
+        of a lane would seem to yield to every link of it (in cologne1's cluster a straight that
+        yields to the major straight beside a U-turn, which SUMO does not order against it).
+        Kept per pair (the network does not change)."""
         key = (a.key, b.key)
         got = self._gives_way.get(key)
         if got is None:
             got = self._gives_way[key] = not (a.signalised or b.signalised) \
+                and not (a.crossing.isdisjoint(b.chain) and b.crossing.isdisjoint(a.chain)) \
                 and _among(a.foes, b) and not _among(b.foes, a)
         return got
 

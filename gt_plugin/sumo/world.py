@@ -506,8 +506,9 @@ class SumoWorld:
         return self._lane(from_lane)[4].get(to_lane, (False, False))
 
     def link_foes(self, from_lane: str, to_lane: str) -> tuple[str, ...]:
-        """The approach lanes whose vehicles the link between two lanes waits for
-        (``lane.getFoes``: for a link with an internal junction, that junction's ``incLanes``;
+        """The lanes before the links with right of way over the link between two lanes
+        (``lane.getFoes``: their approach lanes, lane by lane, and the first internal lane of one
+        that waits inside; for a link with an internal junction, that junction's ``incLanes``;
         read once per link); none where SUMO has no connection between them (a way rebuilt
         inside a junction after a lane change there names the approach lane it left)."""
         try:
@@ -516,9 +517,10 @@ class SumoWorld:
             return ()
 
     def internal_foes(self, internal_lane: str) -> tuple[str, ...]:
-        """The internal lanes of the links an internal junction waits for, given its internal
-        lane (``lane.getInternalFoes``: its ``intLanes`` in the network file; read once per
-        link, the table interns its links); none for a lane SUMO does not know."""
+        """The internal lanes SUMO takes for foes of the link that leaves an internal lane
+        (``lane.getInternalFoes``; for the lane after an internal junction, that junction's
+        ``intLanes`` in the network file; read once per link, the table interns its links); none
+        for a lane SUMO does not know."""
         try:
             return tuple(self._ls.lane.getInternalFoes(internal_lane))
         except self._ls.TraCIException:

@@ -24,8 +24,12 @@ SIDE_LEFT = ("np3_nt3_0", (":nt3_8_0",), "nt3_nt2_1")  # the side road's left tu
 OTHER_SIDE = ("nt7_nt3_0", (":nt3_2_0",), "nt3_nt4_1")  # the opposite side road's left turn
 
 
+STRAIGHT = ("-32038056#3_0", (":cluster_357187_359543_1_0",), "-28198821#4_0")  # cologne1
+U_TURN = ("27115123#3_1", (":cluster_357187_359543_19_0",), "32038051#0_1")  # beside a major one
+
+
 def _configs() -> dict[str, Path]:
-    return fetch_resco(default_dest(), ("arterial4x4",))
+    return fetch_resco(default_dest(), ("arterial4x4", "cologne1"))
 
 
 def _table(cfg: Path, *keys: tuple) -> tuple[SumoWorld, LinkTable, list]:
@@ -56,6 +60,19 @@ def test_under_the_lights_the_foes_settle_nothing():
         assert turn.signalised and side.signalised
         assert side.foes  # SUMO states them (for when both are green) ...
         assert not table.gives_way(side, turn) and not table.gives_way(turn, side)  # ... unused
+    finally:
+        world.close()
+
+
+def test_a_link_that_yields_to_another_of_the_foes_lane_does_not_yield_to_one_sumo_does_not_cross():
+    """In cologne1's cluster the straight from ``-32038056#3_0`` names ``27115123#3_1`` among its
+    foes for that lane's major straight; the U-turn from the same lane SUMO neither crosses with
+    it nor orders against it, so the straight does not give way to it (the review of 288a69a:
+    a game car making the U-turn counted on such a driver of SUMO's yielding)."""
+    world, table, (straight, u_turn) = _table(_configs()["cologne1_unsig"], STRAIGHT, U_TURN)
+    try:
+        assert "27115123#3_1" in straight.foes and not (straight.major or u_turn.major)
+        assert not table.gives_way(straight, u_turn) and not table.gives_way(u_turn, straight)
     finally:
         world.close()
 

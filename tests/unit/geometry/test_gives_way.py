@@ -7,15 +7,25 @@ from gt_plugin.geometry.junctions import LinkTable
 from tests.unit.geometry.test_junctions import Junction, _link
 
 
+CROSSING = {":c_0_0": (":c_1_0", ":c_2_0"), ":c_1_0": (":c_0_0",), ":c_2_0": (":c_0_0",)}
+
+
 class WithFoes(Junction):
     """The crossing with right of way between links given as ``foes``: (from, to) -> the lanes
-    whose vehicles have right of way over that link (what SUMO's ``lane.getFoes`` answers)."""
+    whose vehicles have right of way over that link (what SUMO's ``lane.getFoes`` answers), and
+    the links' conflicts as ``crossing``: internal lane -> the internal lanes of the links it
+    conflicts with (``lane.getInternalFoes``; by default W -> E crosses S -> N and S -> W)."""
 
     def __init__(self, foes: dict[tuple[str, str], tuple[str, ...]],
-                 lit: frozenset[tuple[str, str]] = frozenset()) -> None:
+                 lit: frozenset[tuple[str, str]] = frozenset(),
+                 crossing: dict[str, tuple[str, ...]] | None = None) -> None:
         super().__init__()
         self.major = set()  # every link minor: the letters leave each pair open
         self.foes, self.lit = foes, lit
+        self.crossing = CROSSING if crossing is None else crossing
+
+    def internal_foes(self, internal_lane):
+        return self.crossing.get(internal_lane, ())
 
     def link_info(self, from_lane, to_lane):
         return False, (from_lane, to_lane) in self.lit
@@ -62,9 +72,15 @@ def test_under_a_light_the_foes_say_nothing():
         assert not table.gives_way(sn, we), lit
 
 
-def test_the_answer_is_kept_per_pair():
-    src = WithFoes({("S_in", "N_out"): ("W_in",)})
-    table, we, sn = _pair(src)
-    assert table.gives_way(sn, we)
-    src.foes.clear()  # the network does not change during a run: asked again, the same
-    assert table.gives_way(sn, we)
+def test_a_lane_named_for_another_of_its_links_says_nothing_of_a_link_sumo_does_not_cross():
+    """SUMO names foes lane by lane: S -> N yields to a link from W_in, but where SUMO's junction
+    logic has no conflict between S -> N and W -> E (neither's internal lanes among the other's
+    internal foes), the pair is no right of way of SUMO's (cologne1's cluster: a straight
+    yielding to the major straight beside a U-turn from the same lane)."""
+    foes = {("S_in", "N_out"): ("W_in",)}
+    table, we, sn = _pair(WithFoes(foes, crossing={}))
+    assert sn.crossing == frozenset() and not table.gives_way(sn, we)
+    # either link naming the other's internal lane as its foe makes it a conflict
+    for crossing in ({":c_1_0": (":c_0_0",)}, {":c_0_0": (":c_1_0",)}):
+        table, we, sn = _pair(WithFoes(foes, crossing=crossing))
+        assert table.gives_way(sn, we), crossing
