@@ -214,7 +214,8 @@ __all__ = ["LivenessOptions", "SafeOptions", "safe_rules", "world_yields", "wait
            "KeepClear", "GiveWay", "SafetyFilter", "FirstMemory", "COMFORT_DECEL_MPS2", "HEADWAY_S",
            "WORLD_YIELDS", "STANDING", "WAITS_AT_LINE", "road_priority",
            "waits_at_its_line", "CruiseAtDesired", "signal_priority", "yields_to_me",
-           "FollowDivergingWithin", "within_room", "WaitOutside", "held_in_the_way_m"]
+           "FollowDivergingWithin", "within_room", "WaitOutside", "held_in_the_way_m",
+           "held_for_me"]
 
 HEADWAY_S = 1.0  # the gap in time a give-way leaves before a vehicle with right of way
 WAIT_SLACK_M = 0.1  # SUMO stops a vehicle POSITION_EPS (0.1 m) short of a lane's end
@@ -332,7 +333,7 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     drives on, whatever its link."""
     if not e.other_keeps_rules:
         return False
-    if follows_at_merge(view, e):
+    if follows_at_merge(view, e) or held_for_me(view, e):
         return True
     if not (e.ego_major and not e.other_major) and not e.other_gives_way:
         return False
@@ -513,12 +514,39 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
     """A driver of the world inside the junction that stands across the ego's way (measured where
     the stage knows poses), or would stand in the ego's band were it to stop at its link's
     internal junction ahead (``other_wait_m``; the lanes' own band where measured): the ego
-    cannot pass it there."""
+    cannot pass it there. Not one held there for the ego (:func:`held_for_me`): measured, it
+    stands clear of the ego's way, and stays where it stands while the ego comes."""
     if not (e.other_keeps_rules and e.other_inside):
         return False
     if e.other_across_path and e.other_speed_mps < REST_SPEED_MPS:
         return True
-    return _waits_at_in_the_way(view, e)
+    return _waits_at_in_the_way(view, e) and not held_for_me(view, e)
+
+
+HELD_AT_WAIT_M = 0.5  # [m] a front this close before its internal junction stands there
+
+
+def held_for_me(view: EgoView, e: Encounter) -> bool:
+    """A driver of the world standing inside the junction at its link's internal junction, which
+    SUMO's junction model makes wait for vehicles approaching on the ego's link
+    (``other_waits_for_ego``), its footprint measured clear of the ego's way (``other_across_path``
+    False: measured from the poses, ``ACROSS_MARGIN_M`` to spare): SUMO holds it there while the
+    ego comes, as it holds it for its own drivers, and it stays out of the ego's way.
+
+    Why: the bands' reach takes such a driver for one in the ego's way wherever its wait point
+    lies within the zone's reach, so the ego stopped at its line for it while SUMO held it for
+    the ego, each waiting for the other until something else moved (the mixed cycle of
+    docs/robustness.md, case b); where the poses show it clear, SUMO's own drivers pass it.
+    Traced from ingolstadt21 30%, seed 2 (a car on ``G`` gave way to two left turners standing
+    inside until its light turned red, 64 s), where it does not apply: the first turner is
+    measured across the car's way (``ACROSS_MARGIN_M``), the second queues behind it, short of
+    its wait point. The moment it moves it is no longer this (a partner again, guarded by the
+    filter)."""
+    if not (e.other_keeps_rules and e.other_inside and e.other_waits_for_ego
+            and e.other_speed_mps < REST_SPEED_MPS and e.other_across_path is False):
+        return False
+    wait = _front_to_wait_m(e)
+    return -WAIT_SLACK_M <= wait <= HELD_AT_WAIT_M
 
 
 @dataclass(frozen=True)

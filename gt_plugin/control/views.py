@@ -88,6 +88,10 @@ class Encounter(NamedTuple):
         way round, neither link under a light (SUMO's own foes of each link: finer than the
         major/minor letters, which leave a minor link against a minor one open); False where
         not, or the stage does not know.
+    other_waits_for_ego
+        At the place inside the junction where the world holds the other (``other_wait_m``),
+        it holds it for vehicles approaching on the ego's link (``ego_waits_for_other`` the
+        other way round); False where its link has no such place, or the stage does not know.
     """
 
     other_id: str
@@ -119,6 +123,7 @@ class Encounter(NamedTuple):
     ego_wait_m: float = math.nan
     ego_waits_for_other: bool = False
     other_gives_way: bool = False
+    other_waits_for_ego: bool = False
 
 
 class MutualEncounter(NamedTuple):

@@ -258,6 +258,13 @@ class LinkTable:
                 and _among(a.foes, b) and not _among(b.foes, a)
         return got
 
+    @staticmethod
+    def waits_for(a: Link, b: Link) -> bool:
+        """Whether the internal junction on ``a`` holds a vehicle there for vehicles approaching
+        on ``b`` (:attr:`Link.wait_foes` of ``a``: ``b``'s approach lane and one of its internal
+        lanes among them); False where ``a`` has no internal junction."""
+        return b.from_lane in a.wait_foes[0] and not a.wait_foes[1].isdisjoint(b.chain)
+
     def merging(self, link: Link) -> tuple[Link, ...]:
         """The links from the junction's other approach lanes into ``link``'s exit lane (read
         from the source once per link)."""

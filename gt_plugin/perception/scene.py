@@ -83,6 +83,9 @@ class Meeting(NamedTuple):
     other_gives_way
         SUMO's right of way makes the other's link give way to the ego's, and not the other way
         round (:meth:`LinkTable.gives_way`; neither link signalised).
+    other_waits_for_ego
+        The internal junction on the other's link holds it for vehicles approaching on the
+        ego's link (``ego_waits_for_other`` the other way round).
     """
 
     other_id: str
@@ -106,6 +109,7 @@ class Meeting(NamedTuple):
     ego_wait_m: float = math.nan
     ego_waits_for_other: bool = False
     other_gives_way: bool = False
+    other_waits_for_ego: bool = False
 
 
 class Look(NamedTuple):
@@ -262,6 +266,7 @@ class LinkScene:
         reach = ego.reach_m
         links, get, at = self._links, self._get, self._index.at
         conflict, known, gives_way = links.conflict, links.known_conflicts, links.gives_way
+        waits_for = links.waits_for
         found: dict[str, tuple[Meeting, Passage, float]] = {}
         ahead, room, gap, gap_speed = math.inf, math.inf, math.inf, math.nan
         swap = math.inf
@@ -360,9 +365,8 @@ class LinkScene:
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
                             mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
-                            olink.from_lane in mlink.wait_foes[0]
-                            and not mlink.wait_foes[1].isdisjoint(olink.chain),
-                            gives_way(olink, mlink))
+                            waits_for(mlink, olink), gives_way(olink, mlink),
+                            waits_for(olink, mlink))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:

@@ -13,7 +13,7 @@ from gt_plugin.control.policy import (CLEARED, PARTNER, Candidate, Draft, Follow
                                       controller_angle)
 from gt_plugin.control.safe import (COMFORT_DECEL_MPS2, HEADWAY_S, WORLD_YIELDS, GiveWay,
                                     InflateSafety, KeepClear, PredictReports, WorldYields,
-                                    world_yields)
+                                    held_for_me, world_yields)
 from gt_plugin.game import GameParams
 
 P = GameParams()
@@ -189,6 +189,44 @@ def test_the_ego_holds_at_its_stop_line_for_a_driver_that_waits_inside_across_it
         d = _draft(2.0)
         GiveWay().apply(_view(v, inside(2.0, 0.0, **{"other_across_path": True, **kw})), d)
         assert d.note == "", kw
+
+
+def test_a_driver_held_at_its_internal_junction_for_the_ego_and_measured_clear_is_passed():
+    """One of SUMO's drivers standing inside at its link's internal junction, which SUMO makes
+    wait for the ego's link, its footprint measured clear of the ego's way: it yields to the ego
+    whatever the letters (both links major here) and the bands (its centre within the zone's
+    reach), and GiveWay leaves the ego's command alone."""
+    v, d_me, entry = 5.0, 20.0, 12.0
+    reach = L / 2 + W / 2  # at a right angle
+    d_other = reach - 0.5  # by the bands, it waits in the ego's way
+
+    def held(front_to_wait: float = 0.05, v_other: float = 0.0, **kw) -> Encounter:
+        base = dict(other_major=True, ego_major=True, other_is_game=False,
+                    other_keeps_rules=True, other_inside=True, ego_entry_m=entry,
+                    other_wait_m=front_to_wait + L / 2, other_waits_for_ego=True,
+                    other_across_path=False)
+        base.update(kw)
+        return _enc("m", d_me, d_other, v_other, **base)
+
+    view = _view(v, held())
+    assert held_for_me(view, held()) and world_yields(view, held())
+    d = _draft(2.0)
+    GiveWay().apply(view, d)
+    assert d.accel_mps2 == 2.0 and d.note == ""
+    # not held for the ego, not measured (or across its way), moving, short of or past its wait
+    # point, or one that ignores the rules: the ego stops at its line as before
+    at_line = -v * v / (2 * (entry - L / 2 - 0.5))
+    for kw in (dict(other_waits_for_ego=False), dict(other_across_path=None),
+               dict(other_across_path=True), dict(v_other=0.2), dict(front_to_wait=0.6),
+               dict(front_to_wait=-0.2), dict(other_keeps_rules=False)):
+        e = held(**kw)
+        assert not held_for_me(_view(v, e), e), kw
+        d = _draft(2.0)
+        GiveWay().apply(_view(v, e), d)
+        if kw == dict(front_to_wait=-0.2):  # past it, it drives on: the usual stop short of it
+            assert at_line < d.accel_mps2 < 0.0 and d.note == "give way"
+        elif kw != dict(other_keeps_rules=False):
+            assert d.accel_mps2 == pytest.approx(at_line) and d.note == "give way", kw
 
 
 def test_follow_diverging_stops_a_metre_short_of_the_vehicle_ahead():
