@@ -1,7 +1,7 @@
 """Which drivers SUMO holds at their link's internal junction for a car on another link (real
 libsumo, ingolstadt21's cluster ``cluster_274083968_...``, signals kept; full scale).
 
-docs/traffic.md ("What af5537f changed"): a left turner of SUMO's (``201963537#1_3`` ->
+docs/traffic.md ("What e3c01a2 changed"): a left turner of SUMO's (``201963537#1_3`` ->
 ``-164051413_1``) waits inside the cluster at the internal junction between ``_2_0`` and
 ``_8_0`` for the straight stream on ``104010354_2`` (``Encounter.other_waits_for_ego``, read by
 ``safe.held_for_me``); at 30% game vehicles, seed 2, a game car of that stream gave way to two
