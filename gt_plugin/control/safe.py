@@ -854,6 +854,10 @@ def _stop_within(view: EgoView, front_m: float) -> float | None:
     return None if a < -view.max_decel_mps2 else a
 
 
+# [world m/s] slower than this, a car that waits at its line for a driver waiting for it stands
+CREEP_MPS = 2.0
+
+
 def _clears_first(view: EgoView, e: Encounter, a_max_mps2: float, room_m: float,
                   accel_mps2: float, dt_s: float) -> bool:
     """The other, moving, at its present speed leaves the ego's way (its zone's reach past the
@@ -927,7 +931,13 @@ class GiveWay:
     (``note = "give way"``). Not for a driver of the world inside on a minor link that will stop
     at its internal junction clear of the ego's way, nor for one that follows the ego into a
     merge (:func:`world_yields`), nor for one that leaves the ego's way first
-    (:func:`_clears_first`).
+    (:func:`_clears_first`). Where it waits at its stop line for a driver of the world waiting
+    inside across its way (:func:`waits_in_the_way`) that SUMO holds there for the ego's link
+    (``other_waits_for_ego``), an ego slower than ``CREEP_MPS`` stands at once rather than creep
+    to its line: moving, it keeps its request at the junction and SUMO keeps the driver
+    waiting for it; standing, it drops the request and the driver goes (cologne1_unsig 10%,
+    seed 1: a car crept at 0.15 m/s for 100 s, 11 m before its line, while four U-turners
+    waited inside for it; 127 -> 148 arrivals).
 
     And a game vehicle of this policy with right of way by the road where no light controls
     either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,
@@ -965,6 +975,10 @@ class GiveWay:
                     # pass one there, and on its foe lane would keep it waiting; at its stop
                     # line it drops its request
                     stop = _stop_within(view, entry)
+                    if e.other_waits_for_ego and view.speed_mps < CREEP_MPS:
+                        # SUMO holds it there for the ego, which keeps its request while it
+                        # moves: standing, it drops it, and the driver goes
+                        stop = max(-view.speed_mps / self.dt_s, -view.max_decel_mps2)
                     if stop is not None:
                         cap = min(cap, stop)
                     continue

@@ -191,6 +191,29 @@ def test_the_ego_holds_at_its_stop_line_for_a_driver_that_waits_inside_across_it
         assert d.note == "", kw
 
 
+def test_a_slow_car_stands_for_a_driver_waiting_inside_across_its_way_for_it():
+    """A driver of SUMO's waiting inside across the ego's way, held there for the ego's link
+    (``other_waits_for_ego``): the ego, slower than 2 m/s, stands now instead of creeping to its
+    line (a car that moves keeps its request, and SUMO keeps the driver waiting for it:
+    cologne1_unsig 10%, seed 1, a car crept at 0.15 m/s for 100 s, four U-turners waiting for
+    it); faster, or for a driver not held for it, the constant braking to its line as before."""
+    entry = 11.0 + L / 2 + 0.5  # its front 11.5 m from its line
+
+    def give_way(v: float, **kw) -> float:
+        e = _enc("m", 25.0, 2.0, 0.0, other_major=False, ego_major=True, other_is_game=False,
+                 other_keeps_rules=True, other_inside=True, other_across_path=True,
+                 ego_entry_m=entry, **kw)
+        d = _draft(2.0)
+        GiveWay().apply(_view(v, e), d)
+        return d.accel_mps2
+
+    at_line = lambda v: -v * v / (2 * 11.0)  # noqa: E731
+    assert give_way(0.15, other_waits_for_ego=True) == pytest.approx(-0.15 / P.dt_s)
+    assert give_way(1.9, other_waits_for_ego=True) == pytest.approx(-8.0)  # its max decel
+    assert give_way(0.15) == pytest.approx(at_line(0.15))
+    assert give_way(2.1, other_waits_for_ego=True) == pytest.approx(at_line(2.1))
+
+
 def test_a_driver_held_at_its_internal_junction_for_the_ego_and_measured_clear_is_passed():
     """One of SUMO's drivers standing inside at its link's internal junction, which SUMO makes
     wait for the ego's link, its footprint measured clear of the ego's way: it yields to the ego
