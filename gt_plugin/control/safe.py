@@ -514,8 +514,8 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
     """A driver of the world inside the junction that stands across the ego's way (measured where
     the stage knows poses), or would stand in the ego's band were it to stop at its link's
     internal junction ahead (``other_wait_m``; the lanes' own band where measured): the ego
-    cannot pass it there. Not one held there for the ego (:func:`held_for_me`): measured, it
-    stands clear of the ego's way, and stays where it stands while the ego comes."""
+    cannot pass it there. Not one held there for the ego (:func:`held_for_me`): measured where
+    it stands, it is clear of the ego's way, and SUMO holds it there while the ego comes."""
     if not (e.other_keeps_rules and e.other_inside):
         return False
     if e.other_across_path and e.other_speed_mps < REST_SPEED_MPS:
@@ -523,15 +523,22 @@ def waits_in_the_way(view: EgoView, e: Encounter) -> bool:
     return _waits_at_in_the_way(view, e) and not held_for_me(view, e)
 
 
-HELD_AT_WAIT_M = 0.5  # [m] a front this close before its internal junction stands there
+# [m] a front this close before its internal junction stands there: SUMO moves a held driver on
+# at most this far, within the ACROSS_MARGIN_M (0.25 m) its measured clearance keeps
+HELD_AT_WAIT_M = 0.15
 
 
 def held_for_me(view: EgoView, e: Encounter) -> bool:
-    """A driver of the world standing inside the junction at its link's internal junction, which
-    SUMO's junction model makes wait for vehicles approaching on the ego's link
-    (``other_waits_for_ego``), its footprint measured clear of the ego's way (``other_across_path``
-    False: measured from the poses, ``ACROSS_MARGIN_M`` to spare): SUMO holds it there while the
-    ego comes, as it holds it for its own drivers, and it stays out of the ego's way.
+    """A driver of the world standing inside the junction at its link's internal junction
+    (``HELD_AT_WAIT_M``), which SUMO's junction model makes wait for vehicles approaching on the
+    ego's link (``other_waits_for_ego``, a property of the two links), its footprint where it
+    stands measured clear of the ego's way (``other_across_path`` False: from the poses,
+    ``ACROSS_MARGIN_M`` to spare, from the ego to a car length past their first conflict), while
+    the ego moves: SUMO holds such a driver there while the ego approaches, as it holds it for
+    its own drivers, so it stays out of the ego's way. Not while the ego stands (a car standing
+    before the junction drops its request, and SUMO may let the driver go). SUMO may also let
+    it go once the ego's approach no longer conflicts in time (far off or slow): the ego sees it
+    move one step late, as a partner again.
 
     Why: the bands' reach takes such a driver for one in the ego's way wherever its wait point
     lies within the zone's reach, so the ego stopped at its line for it while SUMO held it for
@@ -543,7 +550,8 @@ def held_for_me(view: EgoView, e: Encounter) -> bool:
     its wait point. The moment it moves it is no longer this (a partner again, guarded by the
     filter)."""
     if not (e.other_keeps_rules and e.other_inside and e.other_waits_for_ego
-            and e.other_speed_mps < REST_SPEED_MPS and e.other_across_path is False):
+            and e.other_speed_mps < REST_SPEED_MPS and e.other_across_path is False
+            and view.speed_mps >= REST_SPEED_MPS):
         return False
     wait = _front_to_wait_m(e)
     return -WAIT_SLACK_M <= wait <= HELD_AT_WAIT_M
@@ -933,11 +941,13 @@ class GiveWay:
     merge (:func:`world_yields`), nor for one that leaves the ego's way first
     (:func:`_clears_first`). Where it waits at its stop line for a driver of the world waiting
     inside across its way (:func:`waits_in_the_way`) that SUMO holds there for the ego's link
-    (``other_waits_for_ego``), an ego slower than ``CREEP_MPS`` stands at once rather than creep
-    to its line: moving, it keeps its request at the junction and SUMO keeps the driver
-    waiting for it; standing, it drops the request and the driver goes (cologne1_unsig 10%,
-    seed 1: a car crept at 0.15 m/s for 100 s, 11 m before its line, while four U-turners
-    waited inside for it; 127 -> 148 arrivals).
+    (``other_waits_for_ego``), an ego slower than ``CREEP_MPS`` stands at once (at most its own
+    braking; also where it could no longer stop short of its line) rather than creep to its
+    line: moving, it keeps its request at the junction and SUMO keeps the driver waiting for
+    it; standing, it drops the request and the driver goes (cologne1_unsig 10%, seed 1: a car
+    crept at 0.15 m/s for 100 s, 11 m before its line, while four U-turners waited inside for
+    it; 127 -> 148 arrivals). Not while it is inside a junction itself (it would stand in that
+    junction's ways).
 
     And a game vehicle of this policy with right of way by the road where no light controls
     either link (:func:`road_priority`): while it comes and the gap is not one the ego accepts,
@@ -975,7 +985,8 @@ class GiveWay:
                     # pass one there, and on its foe lane would keep it waiting; at its stop
                     # line it drops its request
                     stop = _stop_within(view, entry)
-                    if e.other_waits_for_ego and view.speed_mps < CREEP_MPS:
+                    if e.other_waits_for_ego and view.speed_mps < CREEP_MPS and not any(
+                            x.ego_inside for x in view.encounters):
                         # SUMO holds it there for the ego, which keeps its request while it
                         # moves: standing, it drops it, and the driver goes
                         stop = max(-view.speed_mps / self.dt_s, -view.max_decel_mps2)

@@ -261,8 +261,10 @@ class LinkTable:
     @staticmethod
     def waits_for(a: Link, b: Link) -> bool:
         """Whether the internal junction on ``a`` holds a vehicle there for vehicles approaching
-        on ``b`` (:attr:`Link.wait_foes` of ``a``: ``b``'s approach lane and one of its internal
-        lanes among them); False where ``a`` has no internal junction."""
+        on ``b`` (:attr:`Link.wait_foes` of ``a``: ``b.from_lane`` and one of ``b``'s internal
+        lanes among them); False where ``a`` has no internal junction, and for a ``b`` whose
+        path is built for a lane change still to make (its ``from_lane`` is not the lane SUMO
+        enters the chain from: the cautious answer)."""
         return b.from_lane in a.wait_foes[0] and not a.wait_foes[1].isdisjoint(b.chain)
 
     def merging(self, link: Link) -> tuple[Link, ...]:

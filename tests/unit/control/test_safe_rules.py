@@ -212,6 +212,14 @@ def test_a_slow_car_stands_for_a_driver_waiting_inside_across_its_way_for_it():
     assert give_way(1.9, other_waits_for_ego=True) == pytest.approx(-8.0)  # its max decel
     assert give_way(0.15) == pytest.approx(at_line(0.15))
     assert give_way(2.1, other_waits_for_ego=True) == pytest.approx(at_line(2.1))
+    # inside a junction itself (another encounter there), it would stand in that junction's ways
+    inside = _enc("x", 3.0, 9.0, 0.0, ego_inside=True)
+    d = _draft(2.0)
+    e = _enc("m", 25.0, 2.0, 0.0, other_major=False, ego_major=True, other_is_game=False,
+             other_keeps_rules=True, other_inside=True, other_across_path=True,
+             ego_entry_m=entry, other_waits_for_ego=True)
+    GiveWay().apply(_view(0.15, e, inside), d)
+    assert d.accel_mps2 == pytest.approx(at_line(0.15))
 
 
 def test_a_driver_held_at_its_internal_junction_for_the_ego_and_measured_clear_is_passed():
@@ -233,6 +241,7 @@ def test_a_driver_held_at_its_internal_junction_for_the_ego_and_measured_clear_i
 
     view = _view(v, held())
     assert held_for_me(view, held()) and world_yields(view, held())
+    assert not held_for_me(_view(0.05, held()), held())  # standing, the ego requests nothing
     d = _draft(2.0)
     GiveWay().apply(view, d)
     assert d.accel_mps2 == 2.0 and d.note == ""
@@ -240,7 +249,7 @@ def test_a_driver_held_at_its_internal_junction_for_the_ego_and_measured_clear_i
     # point, or one that ignores the rules: the ego stops at its line as before
     at_line = -v * v / (2 * (entry - L / 2 - 0.5))
     for kw in (dict(other_waits_for_ego=False), dict(other_across_path=None),
-               dict(other_across_path=True), dict(v_other=0.2), dict(front_to_wait=0.6),
+               dict(other_across_path=True), dict(v_other=0.2), dict(front_to_wait=0.2),
                dict(front_to_wait=-0.2), dict(other_keeps_rules=False)):
         e = held(**kw)
         assert not held_for_me(_view(v, e), e), kw
