@@ -323,8 +323,9 @@ def world_yields(view: EgoView, e: Encounter) -> bool:
     """A driver of the world that must give way to the ego (its link minor, the ego's major; or
     its link one that the world's own foes make give way to the ego's, ``other_gives_way``:
     finer than the letters, which leave two minor links open) and can still stop comfortably
-    where the world holds it: it will. So does one that follows the ego into a merge, whatever its link
-    (:func:`follows_at_merge`): it stays behind the ego.
+    where the world holds it: it will. So does one that follows the ego into a merge, whatever
+    its link (:func:`follows_at_merge`): it stays behind the ego; and one SUMO holds inside for
+    the ego clear of its way (:func:`held_for_me`).
 
     Not yet in the junction, it stops before the conflict, unless its link has an internal
     junction: then the world lets it in and holds it there (``other_wait_m``), which must be
