@@ -370,12 +370,27 @@ def follows_at_merge(view: EgoView, e: Encounter) -> bool:
     not toward a driver SUMO may hold at its link's internal junction once the ego is in: there
     it could stand beside the ego's way while the ego, inside, no longer finds it far enough
     behind (cologne1_unsig 30%, seed 1, tried: the knot the held leader of ``scene`` avoids).
-    Nor, inside or before, toward one that SUMO would hold at its link's internal junction
-    within the ego's way, or that stands across it: it would stand there, not behind the ego
-    (the same test as :func:`world_yields`'s; found in review, none of the traced cases)."""
+    Nor (but for the follower below), inside or before, toward one that SUMO would hold at its
+    link's internal junction within the ego's way, or that stands across it: it would stand
+    there, not behind the ego (the same test as :func:`world_yields`'s; found in review, none of
+    the traced cases).
+
+    Inside, a driver the world names as following the ego (``other_follows_ego``: its leader is
+    the ego, or a vehicle that follows the ego in turn) follows it whatever the gap, and also
+    where it waits at its internal junction measured across the ego's way: SUMO decides who
+    leads on two merging internal lanes by its own measure, and a driver it has queued behind
+    the ego stands there while the ego stands (cologne3 30%, seed 5: a game car inside the
+    cluster guarded a driver standing behind it, 0.1 m from its rear by SUMO's measure but 1.3 m
+    nearer the merge point by the lanes', held at its internal junction for the car's link, its
+    footprint 0-0.05 m clear of the car's swept width, inside the across measure's 0.25 m
+    margin, and the driver behind that one; the approach behind them stood for the last 70 s,
+    14 stalled). Where the guarantee ends: such a driver is taken to stand clear of the ego's
+    way beside it, and one whose footprint reaches into that way is not guarded either."""
     if not (e.merges and e.other_keeps_rules and e.known
             and (e.ego_inside or math.isnan(e.other_wait_m))):
         return False
+    if e.other_follows_ego and e.ego_inside:
+        return True
     if waits_in_the_way(view, e) if e.other_inside else _waits_at_in_the_way(view, e):
         return False
     unc = view.uncertainty

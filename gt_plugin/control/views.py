@@ -92,6 +92,11 @@ class Encounter(NamedTuple):
         At the place inside the junction where the world holds the other (``other_wait_m``),
         it holds it for vehicles approaching on the ego's link (``ego_waits_for_other`` the
         other way round); False where its link has no such place, or the stage does not know.
+    other_follows_ego
+        The two ways merge, the ego is inside the junction, and the world names the ego as the
+        vehicle this driver of the world follows (its leader, directly or through the vehicles
+        between them): its car-following keeps it behind the ego; False where not, or the
+        stage does not know.
     """
 
     other_id: str
@@ -124,6 +129,7 @@ class Encounter(NamedTuple):
     ego_waits_for_other: bool = False
     other_gives_way: bool = False
     other_waits_for_ego: bool = False
+    other_follows_ego: bool = False
 
 
 class MutualEncounter(NamedTuple):

@@ -36,6 +36,11 @@ BLOCKING_SPEED_MPS = 1.0  # a vehicle beyond a junction slower than this may blo
 HOLD_DECEL_MPS2 = 4.5
 HOLD_SLACK_M = 0.5  # [m] a front this close past its internal junction stands there (rounding)
 TIE_M = 1e-6  # [m] two fronts this close are side by side (the two computations round apart)
+# a driver follows the ego through at most this many leaders (a short queue behind it at a
+# merge: cologne3 30%, seed 5, two drivers of SUMO's stood behind a game car inside the cluster,
+# the first nearer the merge point by the lanes than the car), each within this range [m]
+FOLLOW_HOPS = 4
+FOLLOW_RANGE_M = 30.0
 _UNSEEN = object()  # a pair of links not in the conflict cache yet
 
 
@@ -86,6 +91,12 @@ class Meeting(NamedTuple):
     other_waits_for_ego
         The internal junction on the other's link holds it for vehicles approaching on the
         ego's link (``ego_waits_for_other`` the other way round).
+    other_follows_ego
+        The two ways merge, the ego is inside the junction, the other is a driver of the world,
+        and the world names the ego as the vehicle it follows (its leader, or its leader's
+        leader and so on, at most ``FOLLOW_HOPS`` of them, each within ``FOLLOW_RANGE_M``): its
+        car-following keeps it behind the ego, whatever the two distances to the merge point
+        say (SUMO measures who is ahead on merging internal lanes its own way).
     """
 
     other_id: str
@@ -110,6 +121,7 @@ class Meeting(NamedTuple):
     ego_waits_for_other: bool = False
     other_gives_way: bool = False
     other_waits_for_ego: bool = False
+    other_follows_ego: bool = False
 
 
 class Look(NamedTuple):
@@ -366,7 +378,11 @@ class LinkScene:
                             occ.to_start_m + olink.wait_m, bool(me_seen),
                             mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
                             waits_for(mlink, olink), gives_way(olink, mlink),
-                            waits_for(olink, mlink))
+                            waits_for(olink, mlink),
+                            mlink.to_lane == olink.to_lane and not other.is_game
+                            and other.keeps_rules and (mine.s_start_m <= s_me
+                                                       or my_junction == mlink.junction)
+                            and self._follows(oid, gid))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
             if ahead == math.inf and gap == math.inf:
@@ -387,6 +403,19 @@ class LinkScene:
                                                       tb + c.s_b, c.angle_rad))
         return Look(tuple(m for m, _, _ in found.values()), tuple(mutual), ahead, room, gap,
                     gap_speed, swap)
+
+    def _follows(self, vehicle_id: str, ego_id: str) -> bool:
+        """Whether the world names the ego as the vehicle ``vehicle_id`` follows: its leader,
+        or its leader's leader and so on (at most ``FOLLOW_HOPS``, each within
+        ``FOLLOW_RANGE_M``)."""
+        for _ in range(FOLLOW_HOPS):
+            lead = self._reads.leader(vehicle_id, FOLLOW_RANGE_M)
+            if lead is None:
+                return False
+            if lead[0] == ego_id:
+                return True
+            vehicle_id = lead[0]
+        return False
 
     def _swap_room_m(self, ego_id: str, lane: str, link: Link, front_to_start_m: float
                      ) -> float:

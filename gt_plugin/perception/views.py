@@ -78,7 +78,8 @@ def view_of(scene: Scene, ego: EgoKnowledge, scale: float, time_s: float,
                 m.ego_wait_m if rules and inside else math.nan,
                 m.ego_waits_for_other if rules and inside else False,
                 m.other_gives_way if rules else False,
-                m.other_waits_for_ego if rules and inside else False))
+                m.other_waits_for_ego if rules and inside else False,
+                m.other_follows_ego if rules and inside else False))
         else:
             encounters.append(Encounter(o.vehicle_id, m.ego_distance_m, math.nan, math.nan,
                                         m.angle_rad, o.length_m, o.width_m, known=False,

@@ -177,3 +177,56 @@ def test_a_fast_driver_close_behind_stays_guarded():
     to stop before its zone or clear of it."""
     e = _enc(20.0, 42.9, 13.0)
     assert not follows_at_merge(_view(8.3, e), e)
+
+
+# cologne3 30%, seed 5, t = 25450 s: the game car stood 8.65 m before an 18-degree merge inside
+# the cluster; two drivers of SUMO's stood on the merging internal lane, the first 7.38 m before
+# the point, held at its internal junction for the car's link and measured across its way, the
+# world naming the car its leader (0.1 m gap), the second behind the first
+MERGE_18 = math.radians(18.07)
+
+
+def _queued(follows: bool) -> tuple[Encounter, Encounter]:
+    kw: dict[str, object] = dict(ego_major=True, other_major=False, ego_signal="G",
+                                 other_signal="g", ego_band_m=(6.0, 0.0),
+                                 other_band_m=(6.25, 0.0), other_waits_for_ego=True,
+                                 other_follows_ego=follows)
+    first = _enc(8.65, 7.38, 0.0, other_wait_m=2.25, other_across_path=True,
+                 **kw)._replace(crossing_angle_rad=MERGE_18, other_length_m=4.3)
+    second = first._replace(other_id="o2", other_distance_m=13.18, other_wait_m=8.05,
+                            other_across_path=False)
+    return first, second
+
+
+def _car(*enc: Encounter) -> EgoView:
+    """The traced car at rest (4.3 m x 1.8 m)."""
+    return EgoView("e", 0.0, 4.3, 1.8, K, ACCEL, DECEL, tuple(enc))
+
+
+def test_a_driver_the_world_queues_behind_the_ego_follows_it_whatever_the_lanes_say():
+    """The traced states: by the lanes the first driver is nearer the merge point than the car
+    and waits across its way, so the gap test and the in-the-way test both guard it, and the
+    car's filter held it at rest while both stood (the approach behind them stood for the last
+    70 s, 14 stalled). The world names the car as the one they follow: they follow it."""
+    guarded = _queued(follows=False)
+    view = _car(*guarded)
+    assert not any(follows_at_merge(view, e) for e in guarded)
+    held = _filtered(view, ACCEL)
+    assert held.note == "filter" and held.accel_mps2 <= 0.0
+    following = _queued(follows=True)
+    view = _car(*following)
+    assert all(follows_at_merge(view, e) and world_yields(view, e) for e in following)
+    kept = _filtered(view, ACCEL)
+    assert kept.note == "" and kept.accel_mps2 == ACCEL
+
+
+def test_the_worlds_leader_counts_only_inside_and_only_at_a_merge():
+    """Before the junction the stop line and SUMO's own merge gap decide (the tests above), so
+    the world's leader does not; nor at a crossing, nor for a driver that does not keep the
+    rules."""
+    first, _ = _queued(follows=True)
+    outside = first._replace(ego_inside=False, other_inside=False, other_wait_m=math.nan)
+    assert not follows_at_merge(_car(outside), outside)  # 1.3 m nearer: the gap test decides
+    assert not follows_at_merge(_car(first), first._replace(merges=False))
+    assert not follows_at_merge(_car(first), first._replace(other_keeps_rules=False))
+    assert not follows_at_merge(_car(first), first._replace(known=False))
