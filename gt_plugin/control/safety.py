@@ -27,7 +27,9 @@ The filter keeps the game's command when it is safe against every other vehicle;
 takes, of the candidate commands (the game's actions, at the vehicle's limits), the safe one
 closest to the game's; if none is safe, full braking while that still stops the ego's footprint
 short of the other's path, or while it stands where it is across nobody's path (or across only
-the paths of others that stand too, while one moves), or while, not yet
+the paths of others that stand too, while one moves), or while a vehicle that stands is in its
+way (not one whose zone begins past where the ego, leaving the zones it is inside, could stand
+again: that one does not bar the way out), or while, not yet
 in its zones, it is the second to arrive at each it cannot stop before, or while, moving, it can
 still stop short of the lanes' own band of every zone it is inside by the straight-line figure
 (and before every other zone: a shallow merge's straight-line zone begins long before the lanes
@@ -296,9 +298,14 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
     # cars both braking is the outcome that ends slowest and soonest
     v = max(view.speed_mps + unc.own_speed_mps, 0.0)
     stop = _stop_m(view, v, 0.0, b) if v > 0 else 0.0
-    # going through a car that stands in the way is no way out
+    # going through a car that stands in the way is no way out; but one whose zone begins past
+    # where the ego, leaving the zones it is inside, could stand again is not in that way out
+    # (ingolstadt21_unsig 100%, seed 5: a car stood with its rear in a standing game car's zone,
+    # for a car standing 11 m ahead, and each waited for the other)
+    beyond = _beyond_leaving(view, kept, b, a_max)
     blocked = any((e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)
-                  and standing_in_the_way(view, e) for e in encounters if e.known)
+                  and standing_in_the_way(view, e) and e.other_id not in beyond
+                  for e in encounters if e.known)
     # standing where, measured, it is across nobody's path: staying is no danger, driving on
     # toward the crossing is (the others see it stand and keep out of its way). Across the path
     # only of others that stand too is the same: each of those, should it start, finds the ego
@@ -344,6 +351,22 @@ def filter_command(view: EgoView, accel_mps2: float, candidates: Iterable[float]
                 if _safe(view, c, theirs, dt, b, options, unc)[0]:
                     return c, True
     return best, True
+
+
+def _beyond_leaving(view: EgoView, kept: Sequence[tuple[tuple[float, float, float, float],
+                                                         Encounter]],
+                    b: float, a_max: float) -> frozenset[str]:
+    """The vehicles whose zones begin past where the ego, leaving every zone it is inside
+    (accelerating at ``a_max`` from its fastest speed), could stand again (braking at ``b``):
+    none while it is inside no zone."""
+    inside = [z[1] for z, _ in kept if z[0] <= 0]
+    if not inside:
+        return frozenset()
+    v = max(view.speed_mps + view.uncertainty.own_speed_mps, 0.0)
+    out_m = max(max(inside), 0.0)
+    v_out = math.sqrt(v * v + 2 * a_max * out_m)
+    again_m = out_m + stopping_distance_m(v_out, b, view.brake_delay_s)
+    return frozenset(e.other_id for z, e in kept if z[0] >= again_m)
 
 
 def _band_entry_m(view: EgoView, e: Encounter, options: SafetyOptions,

@@ -186,3 +186,51 @@ def test_at_a_light_the_turner_guards_and_counts_on_nobody_while_it_can_give_way
     assert not f._counts_on_me(view, third._replace(ego_signal="g", other_signal="G"))
     # both on `G`: the light settles nothing, nearness does
     assert f._counts_on_me(view, first._replace(ego_signal="G", other_signal="G"))
+
+
+def _rear_in_a_zone(ahead_m: float) -> tuple[EgoView, list[Encounter]]:
+    """ingolstadt21_unsig 100%, seed 5, t = 57,899 s (the fresh seeds' worst stall, 20 vehicles):
+    the ego (5 m x 1.8 m) stands just past a junction, 4.2 m past its point with a game car
+    that stands 5.0 m before it (66 degrees), its rear across that car's path; a third game car
+    stands across the ego's path at the next junction, the ego ``ahead_m`` from their point
+    (16.7 m there), 111 degrees. The states and bands as the run measured them."""
+    behind = Encounter("behind", -4.16, 5.0, 0.0, 1.1524, 5.0, 1.8, known=True,
+                       other_is_game=True, other_policy="safe", other_inside=True,
+                       ego_inside=True, ego_band_m=(2.25, 2.0), other_band_m=(2.0, 2.25),
+                       other_across_path=False, ego_across_path=True)
+    ahead = Encounter("ahead", ahead_m, 0.96, 0.0, 1.9434, 5.0, 1.8, known=True,
+                      other_is_game=True, other_policy="safe", other_inside=True,
+                      ego_band_m=(2.5, 2.0), other_band_m=(2.0, 2.25), other_across_path=True,
+                      ego_across_path=False)
+    view = EgoView("ego", 0.0, 5.0, 2.0, 1.0, A_MAX, B_MAX, (behind, ahead), v_max_mps=7.7)
+    return view, [behind, ahead]
+
+
+def test_a_car_standing_far_ahead_does_not_bar_the_way_out_of_a_zone():
+    # the ego cannot leave the zone it stands in before the car behind may start (nothing is
+    # safe); the car standing ahead is in its way, but its zone begins 11 m on, past where the
+    # ego, out of the zone it is in, could stand again: it leaves (before: it stood, and the
+    # car behind, finding the ego across its path, stood too, till the run's end)
+    view, es = _rear_in_a_zone(16.68)
+    assert filter_command(view, 0.0, ACTIONS, DT, es[:1], A_MAX, B_MAX, SafetyOptions())[1]
+    u = _all(view, es, 0.0)
+    assert u > 0
+    # driven on by the filter (the game asking for full throttle), it leaves that zone and
+    # comes to stand short of the car ahead, never in its zone
+    from gt_plugin.control.safety import zone_reach_m
+
+    _, behind_out = zone_reach_m(5.0, 2.0, 1.8, es[0].crossing_angle_rad, es[0].ego_band_m)
+    ahead_in, _ = zone_reach_m(5.0, 2.0, 1.8, es[1].crossing_angle_rad, es[1].ego_band_m)
+    v, s = 0.0, 0.0
+    for _ in range(150):
+        now = view._replace(speed_mps=v, encounters=tuple(
+            e._replace(ego_distance_m=e.ego_distance_m - s) for e in es))
+        u = _all(now, list(now.encounters), A_MAX)
+        v = max(v + u * DT, 0.0)
+        s += v * DT
+        assert es[1].ego_distance_m - s > ahead_in
+    assert es[0].ego_distance_m - s < -behind_out and v == 0.0
+    # a car standing in its way just ahead, its zone beginning where the ego would need to
+    # stand again, still bars the way: the ego stays
+    view, es = _rear_in_a_zone(6.0)
+    assert _all(view, es, 0.0) == -B_MAX

@@ -164,17 +164,25 @@ def _reasons_to_brake(view: EgoView, encounters: list[Encounter], b: float,
     it stands across nobody's path, or across none of the moving ones' (some moving), or it
     comes second."""
     unc = view.uncertainty
-    zones = [zone_clear_times(view, e, 10.0, OPT, unc, e.other_id in static) for e in encounters
-             if e.known and not zone_cleared(view, e)]
-    zones = [z for z in zones if z[3] > 0]
+    zone_of = {e.other_id: zone_clear_times(view, e, 10.0, OPT, unc, e.other_id in static)
+               for e in encounters if e.known and not zone_cleared(view, e)}
+    zone_of = {k: z for k, z in zone_of.items() if z[3] > 0}
+    zones = list(zone_of.values())
     v = max(view.speed_mps + unc.own_speed_mps, 0.0)
     stop = v * view.brake_delay_s + v * v / (2 * b)
+    # where it could stand again once out of every zone it is inside, going at the bound (10)
+    out = max([z[1] for z in zones if z[0] <= 0], default=None)
+    if out is not None:
+        v_out = math.sqrt(v * v + 2 * 10.0 * max(out, 0.0))
+        again = max(out, 0.0) + v_out * view.brake_delay_s + v_out * v_out / (2 * b)
     standing = [e for e in encounters if e.known and (
         e.other_id in static or e.other_speed_mps + unc.other_speed_mps < 0.1)]
     moving = [e for e in encounters if e.known and e not in standing]
     return {"short": all(to_entry + OPT.clearance_m + unc.own_position_m > stop
                          for to_entry, *_ in zones),
-            "blocked": any(standing_in_the_way(view, e) for e in standing),
+            "blocked": any(standing_in_the_way(view, e) and not (
+                out is not None and e.other_id in zone_of and zone_of[e.other_id][0] >= again)
+                for e in standing),
             "clear": all(e.ego_across_path is False for e in encounters if e.known),
             "clear of the moving": bool(moving) and all(e.ego_across_path is False
                                                         for e in moving),
