@@ -214,8 +214,7 @@ def _safe(view: EgoView, u: float, zones: Sequence[tuple[float, float, float, fl
     while early:
         # the fastest it may be where it has left them, going on at max(u, 0), and where it
         # could stand again from there
-        v_out = math.sqrt(v1 * v1 + 2 * max(u, 0.0) * max(past, 0.0))
-        again = past + stopping_distance_m(v_out, b, lag)
+        again = _stand_again_m(v1, max(u, 0.0), past, b, lag)
         more = [z for z in early if z[0] < again]
         if not more:
             break
@@ -363,10 +362,16 @@ def _beyond_leaving(view: EgoView, kept: Sequence[tuple[tuple[float, float, floa
     if not inside:
         return frozenset()
     v = max(view.speed_mps + view.uncertainty.own_speed_mps, 0.0)
-    out_m = max(max(inside), 0.0)
-    v_out = math.sqrt(v * v + 2 * a_max * out_m)
-    again_m = out_m + stopping_distance_m(v_out, b, view.brake_delay_s)
+    again_m = _stand_again_m(v, a_max, max(max(inside), 0.0), b, view.brake_delay_s)
     return frozenset(e.other_id for z, e in kept if z[0] >= again_m)
+
+
+def _stand_again_m(v_mps: float, accel_mps2: float, past_m: float, b: float,
+                   lag_s: float) -> float:
+    """Where the ego could stand again [m from now] once ``past_m`` on: going on from
+    ``v_mps`` at ``accel_mps2`` (>= 0) to there, then braking at ``b`` after ``lag_s``."""
+    v_out = math.sqrt(v_mps * v_mps + 2 * accel_mps2 * max(past_m, 0.0))
+    return past_m + stopping_distance_m(v_out, b, lag_s)
 
 
 def _band_entry_m(view: EgoView, e: Encounter, options: SafetyOptions,

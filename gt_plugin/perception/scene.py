@@ -367,21 +367,20 @@ class LinkScene:
                 other_across = ego_across = None
                 if self._paths is not None:
                     other_across, ego_across = self._across(ego, other, d_me, d_other)
+                merges = mlink.to_lane == olink.to_lane
+                me_inside = mine.s_start_m <= s_me or my_junction == mlink.junction
                 m = Meeting(oid, d_me, d_other, c.angle_rad, c.band_a, c.band_b,
                             my_state == "G" if mlink.signalised else mlink.major,
                             o_state == "G" if olink.signalised else olink.major,
-                            my_state, o_state,
-                            mine.s_start_m <= s_me or my_junction == mlink.junction,
+                            my_state, o_state, me_inside,
                             occ.to_start_m <= 0 or _on_internal_lane_of(other.lane_id,
                                                                         olink.junction),
                             other_across, ego_across, mine.s_start_m - s_me,
                             occ.to_start_m + olink.wait_m, bool(me_seen),
-                            mlink.to_lane == olink.to_lane, mine.s_start_m - s_me + mlink.wait_m,
+                            merges, mine.s_start_m - s_me + mlink.wait_m,
                             waits_for(mlink, olink), gives_way(olink, mlink),
                             waits_for(olink, mlink),
-                            mlink.to_lane == olink.to_lane and not other.is_game
-                            and other.keeps_rules and (mine.s_start_m <= s_me
-                                                       or my_junction == mlink.junction)
+                            merges and me_inside and not other.is_game and other.keeps_rules
                             and self._follows(oid, gid))
                 found[oid] = (m, opas, occ.to_start_m)
         if not found:
